@@ -1,0 +1,10 @@
+"""`python -m clinic_app` is the same as the `clinic-app` command."""
+
+from __future__ import annotations
+
+import sys
+
+from clinic_app.cli import main
+
+if __name__ == "__main__":
+    sys.exit(main())

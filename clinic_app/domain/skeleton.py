@@ -1,0 +1,80 @@
+"""Skeletons as plain data: what an estimator sees in one frame, and stored series per track.
+
+Coordinates: metres, OpenCV camera frame (x right, y down, z forward); 2D in pixels of the
+original video frame. Joint order follows the named convention (see clinic_app.geometry).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+class RoleCue(enum.StrEnum):
+    """What decided a track's role."""
+
+    MANUAL = "manual"  # a stored override by the user: wins over everything
+    SUIT = "suit"  # the therapist's suit colour was seen
+    GEOMETRY = "geometry"  # heights vs. floor plane and placed stature
+    ONLY_PERSON = "only-person"  # one person in view and one role left
+    UNKNOWN = "unknown"
+
+
+@dataclass
+class PersonFrame:
+    """One person in one frame as a pose backend returns it.
+
+    box_xyxy: (4,) px in the frame; keypoints_2d: (J, 2) px; confidences: (J,) 0..1;
+    joints_3d: (J, 3) root-relative metres (camera axes); cam: (s, x, y) weak-perspective
+    camera relative to the box (CRMH convention: projection of a 3D joint X is
+    (s * X_xy + (x, y)) * alpha / 2 + box centre, alpha = max box side).
+    """
+
+    box_xyxy: np.ndarray
+    keypoints_2d: np.ndarray
+    confidences: np.ndarray
+    joints_3d: np.ndarray
+    cam: np.ndarray
+    score: float = 1.0
+    convention: str = "blazepose33"
+    track_id: int | None = None
+    translation: np.ndarray | None = None  # (3,) metres, set by placement
+
+
+@dataclass
+class FrameResult:
+    frame_index: int
+    people: list[PersonFrame] = field(default_factory=list)
+
+
+@dataclass
+class SkeletonSeries:
+    """One tracked person's skeleton over a run, indexed by frame.
+
+    All arrays have the frame axis first and length len(frames); `valid[k]` is False where
+    the person was not reconstructed in frames[k] (the other arrays hold NaN/0 there).
+    joints_3d are placed (camera frame, metres), not root-relative.
+    """
+
+    run_id: int | None
+    track_id: int
+    role: str  # "child" | "therapist" | "unknown"
+    convention: str
+    frames: np.ndarray  # (N,) int32 frame indices
+    joints_3d: np.ndarray  # (N, J, 3) float32
+    keypoints_2d: np.ndarray  # (N, J, 2) float32
+    confidences: np.ndarray  # (N, J) float32
+    boxes: np.ndarray  # (N, 4) float32 xyxy px
+    valid: np.ndarray  # (N,) bool
+    fps: float = 30.0
+    filtered: bool = False
+    role_cue: str = RoleCue.UNKNOWN
+
+    def __len__(self) -> int:
+        return int(self.frames.shape[0])
+
+    @property
+    def times_s(self) -> np.ndarray:
+        return self.frames.astype(np.float64) / self.fps
