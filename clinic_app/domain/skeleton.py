@@ -78,3 +78,38 @@ class SkeletonSeries:
     @property
     def times_s(self) -> np.ndarray:
         return self.frames.astype(np.float64) / self.fps
+
+
+@dataclass
+class TrackChunk:
+    """One track's frames [frames[0], frames[-1]] of one committed chunk of a run.
+
+    Arrays as in SkeletonSeries; the processing service hands a list of these (one per track
+    seen in the chunk) to SkeletonRepository.commit_chunk in one transaction.
+    """
+
+    track_id: int
+    role: str
+    role_cue: str
+    convention: str
+    frames: np.ndarray  # (n,) int32
+    joints_3d: np.ndarray  # (n, J, 3) float32
+    keypoints_2d: np.ndarray  # (n, J, 2) float32
+    confidences: np.ndarray  # (n, J) float32
+    boxes: np.ndarray  # (n, 4) float32
+    valid: np.ndarray  # (n,) bool
+    filtered: bool = False
+
+
+@dataclass(frozen=True)
+class TrackInfo:
+    """A stored track of a run: its role (manual override first) and how much of it exists."""
+
+    run_id: int
+    track_id: int
+    role: str
+    role_cue: str
+    convention: str
+    frames_valid: int
+    filtered: bool = False
+    manual_role: str | None = None

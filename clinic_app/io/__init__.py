@@ -1,1 +1,1 @@
-"""clinic_app.io"""
+"""Importers and exporters: video probing, Kinect v2 CSV, OptiTrack Motive CSV, TRC, BVH, CSV."""
