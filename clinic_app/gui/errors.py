@@ -1,0 +1,114 @@
+"""Errors the user sees: one plain sentence, the technical details folded away.
+
+`show_error` is DeepLabCut's `show_task_error`: a ClinicError shows its `user_message` with
+`details` behind "Show Details..."; anything else is logged with its traceback and shown as a
+sentence saying it was logged. `Cancelled` is never shown. `install_excepthooks` replaces
+`sys.excepthook` and `threading.excepthook` so an uncaught exception is logged and then shown,
+never a silent exit (napari).
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+import threading
+import traceback
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Qt, Signal
+from PySide6.QtWidgets import QApplication, QMessageBox, QWidget
+
+from clinic_app.domain.errors import Cancelled, ClinicError
+
+log = logging.getLogger(__name__)
+
+UNEXPECTED = (
+    "Something unexpected went wrong. Nothing half-written was kept. The details were written "
+    "to the log file {log}; please send it to your support contact."
+)
+
+
+def describe(exc: BaseException, log_file: Path | str | None = None) -> tuple[str, str]:
+    """(sentence for the user, technical details) for any exception."""
+    if isinstance(exc, ClinicError):
+        return exc.user_message, exc.details or ""
+    details = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    return UNEXPECTED.format(log=log_file or "(no log file)"), details
+
+
+def error_box(parent: QWidget | None, exc: BaseException, title: str = "Clinic app") -> QMessageBox:
+    """The message box for `exc`, not yet shown (tests read it; `show_error` runs it)."""
+    text, details = describe(exc, _log_file())
+    box = QMessageBox(parent)
+    box.setIcon(QMessageBox.Icon.Warning if isinstance(exc, ClinicError) else QMessageBox.Icon.Critical)
+    box.setWindowTitle(title)
+    box.setText(text)
+    box.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+    if details:
+        box.setDetailedText(details)
+    box.setStandardButtons(QMessageBox.StandardButton.Ok)
+    return box
+
+
+#: The last error shown, for tests and the status bar (text, details).
+last_shown: list[tuple[str, str]] = []
+
+
+def show_error(parent: QWidget | None, exc: BaseException, title: str = "Clinic app") -> None:
+    """Show `exc` to the user (modal); silent on Cancelled; logs what is not a ClinicError."""
+    if isinstance(exc, Cancelled):
+        return
+    if not isinstance(exc, ClinicError):
+        log.error("unexpected error", exc_info=(type(exc), exc, exc.__traceback__))
+    box = error_box(parent, exc, title)
+    last_shown.append((box.text(), box.detailedText()))
+    del last_shown[:-20]
+    # open(), not exec(): modal for the user, but the event loop (and processing) keeps running
+    _open_boxes.append(box)
+    box.finished.connect(lambda _r, b=box: _open_boxes.remove(b) if b in _open_boxes else None)
+    box.open()
+
+
+_open_boxes: list[QMessageBox] = []
+_LOG_FILE: list[Path] = []
+
+
+def _log_file() -> Path | None:
+    return _LOG_FILE[0] if _LOG_FILE else None
+
+
+class _Notifier(QObject):
+    """Hands an exception from any thread to the main thread to be shown."""
+
+    raised = Signal(object)
+
+
+_notifier: _Notifier | None = None
+
+
+def install_excepthooks(log_file: Path | None = None) -> None:
+    """Log every uncaught exception (main thread or worker) and show it on the main thread."""
+    global _notifier
+    if log_file is not None:
+        log_file.parent.mkdir(parents=True, exist_ok=True)
+        handler = logging.FileHandler(log_file, encoding="utf-8")
+        handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
+        logging.getLogger().addHandler(handler)
+        _LOG_FILE[:] = [log_file]
+    _notifier = _Notifier()
+    _notifier.raised.connect(lambda exc: show_error(QApplication.activeWindow(), exc))
+
+    def hook(exc_type, exc, tb) -> None:
+        if issubclass(exc_type, KeyboardInterrupt):
+            sys.__excepthook__(exc_type, exc, tb)
+            return
+        log.critical("uncaught exception", exc_info=(exc_type, exc, tb))
+        if _notifier is not None:
+            _notifier.raised.emit(exc)
+
+    def thread_hook(args: threading.ExceptHookArgs) -> None:
+        if args.exc_value is not None:
+            hook(args.exc_type, args.exc_value, args.exc_traceback)
+
+    sys.excepthook = hook
+    threading.excepthook = thread_hook

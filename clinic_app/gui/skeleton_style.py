@@ -1,0 +1,51 @@
+"""How skeletons look on screen: role colours and the bones of each joint convention.
+
+The bone lists are topology (which joint connects to which), not geometry; the joint order is
+the convention's (BlazePose's 33 landmarks as MediaPipe numbers them).
+"""
+
+from __future__ import annotations
+
+from PySide6.QtGui import QColor
+
+ROLE_COLOURS: dict[str, QColor] = {
+    "child": QColor(230, 126, 34),  # orange
+    "therapist": QColor(41, 128, 185),  # blue, like the suit
+    "unknown": QColor(149, 165, 166),  # grey
+}
+
+ROLE_LABELS = {"child": "Child", "therapist": "Therapist", "unknown": "Not decided"}
+
+BLAZEPOSE33_BONES: tuple[tuple[int, int], ...] = (
+    (0, 1), (1, 2), (2, 3), (3, 7), (0, 4), (4, 5), (5, 6), (6, 8), (9, 10),
+    (11, 12), (11, 13), (13, 15), (15, 17), (15, 19), (15, 21), (17, 19),
+    (12, 14), (14, 16), (16, 18), (16, 20), (16, 22), (18, 20),
+    (11, 23), (12, 24), (23, 24), (23, 25), (24, 26), (25, 27), (26, 28),
+    (27, 29), (28, 30), (29, 31), (30, 32), (27, 31), (28, 32),
+)
+
+# OpenPose BODY_25B / COCO-17 share the first 17 joints (nose, eyes, ears, shoulders, ...).
+COCO17_BONES: tuple[tuple[int, int], ...] = (
+    (0, 1), (0, 2), (1, 3), (2, 4), (5, 6), (5, 7), (7, 9), (6, 8), (8, 10),
+    (5, 11), (6, 12), (11, 12), (11, 13), (13, 15), (12, 14), (14, 16),
+)
+
+_BONES = {"blazepose33": BLAZEPOSE33_BONES, "coco17": COCO17_BONES}
+
+
+def role_colour(role: str | None) -> QColor:
+    return ROLE_COLOURS.get(str(role or "unknown"), ROLE_COLOURS["unknown"])
+
+
+def bones_for(convention: str, joint_count: int) -> tuple[tuple[int, int], ...]:
+    """The bones to draw; an unknown convention draws joints only (no invented bones)."""
+    bones = _BONES.get(convention)
+    if bones is None:
+        try:  # the geometry core may know more conventions
+            from clinic_app.geometry import conventions  # type: ignore[attr-defined]
+
+            found = getattr(conventions, "BONES", {}).get(convention)
+            bones = tuple(tuple(b) for b in found) if found else ()
+        except ImportError:
+            bones = ()
+    return tuple((a, b) for a, b in bones if a < joint_count and b < joint_count)

@@ -1,0 +1,185 @@
+"""Typed application settings, stored as JSON with a schema version (Qt-free).
+
+Where: `$CLINIC_APP_HOME/settings.json` when that variable is set (tests, portable installs),
+else the platformdirs user config folder. Older files are upgraded step by step by the small
+functions in `_UPGRADES` (napari's `@migrator`): each takes the dict of version N and returns
+the dict of version N+1, so a file written by any earlier release still opens.
+Window geometry is not here: the GUI keeps it in QSettings.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import os
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.processing import PlacementMethod
+
+log = logging.getLogger(__name__)
+
+SCHEMA_VERSION = 2
+SETTINGS_FILE = "settings.json"
+
+#: The therapist's blue suit in OpenCV HSV (H 0..180), from the authors' published code.
+DEFAULT_SUIT_HSV_LOW = (90, 140, 0)
+DEFAULT_SUIT_HSV_HIGH = (150, 255, 174)
+
+
+@dataclass(frozen=True)
+class SuitColour:
+    """The HSV box (OpenCV ranges: H 0..180, S and V 0..255) that marks the therapist's suit."""
+
+    hsv_low: tuple[int, int, int] = DEFAULT_SUIT_HSV_LOW
+    hsv_high: tuple[int, int, int] = DEFAULT_SUIT_HSV_HIGH
+
+    def __post_init__(self) -> None:
+        limits = (180, 255, 255)
+        for name, triple in (("lower", self.hsv_low), ("upper", self.hsv_high)):
+            if len(triple) != 3 or any(not 0 <= v <= m for v, m in zip(triple, limits, strict=True)):
+                raise InvalidInput(
+                    f"The suit colour's {name} bound {tuple(triple)} is outside hue 0-180, "
+                    "saturation 0-255, value 0-255."
+                )
+        if any(lo > hi for lo, hi in zip(self.hsv_low, self.hsv_high, strict=True)):
+            raise InvalidInput("The suit colour's lower bound must not exceed its upper bound.")
+
+
+@dataclass(frozen=True)
+class AppSettings:
+    """What the therapist can change in Settings. Empty strings mean "use the default"."""
+
+    schema_version: int = SCHEMA_VERSION
+    database_url: str = ""  # "" -> CLINIC_DB_URL or the default SQLite file
+    model_dir: str = ""  # "" -> the bundled model folder
+    suit: SuitColour = field(default_factory=SuitColour)
+    default_placement: PlacementMethod = PlacementMethod.CRMH_P
+    camera_name: str = ""
+    max_long_side_px: int = 0  # 0 -> process at full resolution
+    recent_import_dir: str = ""
+
+    def __post_init__(self) -> None:
+        if self.max_long_side_px < 0 or 0 < self.max_long_side_px < 160:
+            raise InvalidInput(
+                "The processing size must be 0 (full resolution) or at least 160 pixels."
+            )
+
+    def replace(self, **changes: Any) -> AppSettings:
+        return dataclasses.replace(self, **changes)
+
+
+def settings_dir() -> Path:
+    """The folder holding settings.json (created on first save)."""
+    home = os.environ.get("CLINIC_APP_HOME")
+    if home:
+        return Path(home)
+    import platformdirs
+
+    return Path(platformdirs.user_config_dir("clinic_app", appauthor=False))
+
+
+def settings_path() -> Path:
+    return settings_dir() / SETTINGS_FILE
+
+
+# --- upgrades: each maps the dict of version N to version N+1 --------------------------------
+
+
+def _v1_to_v2(data: dict[str, Any]) -> dict[str, Any]:
+    """Version 1 stored the suit as flat `suit_low`/`suit_high` lists and `placement`."""
+    out = dict(data)
+    low = out.pop("suit_low", list(DEFAULT_SUIT_HSV_LOW))
+    high = out.pop("suit_high", list(DEFAULT_SUIT_HSV_HIGH))
+    out["suit"] = {"hsv_low": low, "hsv_high": high}
+    if "placement" in out:
+        out["default_placement"] = out.pop("placement")
+    out["schema_version"] = 2
+    return out
+
+
+_UPGRADES: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {1: _v1_to_v2}
+
+
+def upgrade(data: dict[str, Any]) -> dict[str, Any]:
+    """Bring a stored settings dict to SCHEMA_VERSION; a newer file is refused."""
+    version = int(data.get("schema_version", 1))
+    if version > SCHEMA_VERSION:
+        raise InvalidInput(
+            f"The settings file was written by a newer clinic_app (schema {version}); "
+            "update the application or delete the settings file to start afresh."
+        )
+    while version < SCHEMA_VERSION:
+        data = _UPGRADES[version](data)
+        version = int(data["schema_version"])
+    return data
+
+
+def from_dict(data: dict[str, Any]) -> AppSettings:
+    data = upgrade(dict(data))
+    known = {f.name for f in dataclasses.fields(AppSettings)}
+    kwargs = {k: v for k, v in data.items() if k in known}
+    suit = kwargs.pop("suit", None)
+    if isinstance(suit, dict):
+        kwargs["suit"] = SuitColour(
+            hsv_low=tuple(int(v) for v in suit.get("hsv_low", DEFAULT_SUIT_HSV_LOW)),
+            hsv_high=tuple(int(v) for v in suit.get("hsv_high", DEFAULT_SUIT_HSV_HIGH)),
+        )
+    if "default_placement" in kwargs:
+        try:
+            kwargs["default_placement"] = PlacementMethod(kwargs["default_placement"])
+        except ValueError:
+            log.warning("unknown placement %r in settings; using the default", kwargs["default_placement"])
+            del kwargs["default_placement"]
+    kwargs["schema_version"] = SCHEMA_VERSION
+    return AppSettings(**kwargs)
+
+
+def to_dict(settings: AppSettings) -> dict[str, Any]:
+    data = dataclasses.asdict(settings)
+    data["default_placement"] = settings.default_placement.value
+    data["suit"] = {"hsv_low": list(settings.suit.hsv_low), "hsv_high": list(settings.suit.hsv_high)}
+    return data
+
+
+def load_settings(path: Path | None = None) -> AppSettings:
+    """The stored settings, or the defaults when there is no file yet.
+
+    A corrupt file is set aside (renamed *.broken) rather than silently overwritten later.
+    """
+    path = path or settings_path()
+    if not path.is_file():
+        return AppSettings()
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        if not isinstance(data, dict):
+            raise ValueError("not a JSON object")
+    except (OSError, ValueError) as exc:
+        broken = path.with_suffix(".json.broken")
+        log.warning("settings file %s unreadable (%s); moved to %s", path, exc, broken)
+        try:
+            path.replace(broken)
+        except OSError:
+            pass
+        return AppSettings()
+    return from_dict(data)
+
+
+def save_settings(settings: AppSettings, path: Path | None = None) -> Path:
+    """Write atomically (temporary file + rename): a crash never leaves half a settings file."""
+    path = path or settings_path()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=".settings.", suffix=".json", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(to_dict(settings), fh, indent=2)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
