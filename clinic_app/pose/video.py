@@ -1,0 +1,150 @@
+"""Frames of a recording, decoded ahead of the model in their own thread.
+
+Decoding a 1080p H.264 frame costs several milliseconds; a reader thread overlaps it with the
+model (OpenCV releases the GIL while decoding). Frames are optionally resized so that their long
+side is at most `max_long_side` px (speed), and `scale` says by how much, so callers can map
+pixels back to the original frame. A file that stops yielding before its stated frame count is a
+truncated or corrupt recording: the iterator raises RecordingError saying how many frames were
+readable, rather than ending quietly.
+"""
+
+from __future__ import annotations
+
+import os
+import queue
+import threading
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from clinic_app.domain.errors import InvalidInput, RecordingError
+from clinic_app.domain.sessions import VideoInfo
+from clinic_app.io.video import probe_video
+
+_END = object()
+
+#: Containers often state a frame count one or two off the stream; tolerate that much.
+FRAME_COUNT_SLACK = 2
+
+
+class FrameSource:
+    """Iterable of (frame_index, frame_bgr) from start_frame to the end of the recording.
+
+    frame_bgr is uint8 H x W x 3 (resized by `scale`); frame_index counts from 0 in the file.
+    Use as a context manager or call close(); iterate once.
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        start_frame: int = 0,
+        max_long_side: int | None = None,
+        prefetch: int = 8,
+    ) -> None:
+        self.path = Path(path)
+        self.info: VideoInfo = probe_video(self.path)
+        if start_frame < 0:
+            raise InvalidInput(f"The start frame must be 0 or more, not {start_frame}.")
+        if max_long_side is not None and max_long_side < 16:
+            raise InvalidInput(f"The long side limit must be at least 16 px, not {max_long_side}.")
+        self.start_frame = int(start_frame)
+        long_side = max(self.info.width, self.info.height)
+        self.scale = 1.0
+        if max_long_side is not None and long_side > max_long_side:
+            self.scale = max_long_side / long_side
+        self.size = (
+            max(1, round(self.info.width * self.scale)),
+            max(1, round(self.info.height * self.scale)),
+        )  # (width, height) of the frames yielded
+        self._queue: queue.Queue[object] = queue.Queue(maxsize=max(1, int(prefetch)))
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._started = False
+
+    # -- reader thread -------------------------------------------------------------------
+    def _put(self, item: object) -> bool:
+        while not self._stop.is_set():
+            try:
+                self._queue.put(item, timeout=0.1)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def _read(self) -> None:
+        import cv2
+
+        cap = cv2.VideoCapture(str(self.path))
+        index = self.start_frame
+        try:
+            if not cap.isOpened():
+                self._put(RecordingError(f"{self.path.name} can no longer be opened as a video."))
+                return
+            if self.start_frame:
+                # Seeking by frame number is exact for the intra-coded streams we meet only
+                # sometimes; grabbing forward is slower but always lands on the right frame.
+                for _ in range(self.start_frame):
+                    if not cap.grab():
+                        break
+            while not self._stop.is_set():
+                ok, frame = cap.read()
+                if not ok or frame is None:
+                    break
+                if self.scale != 1.0:
+                    frame = cv2.resize(frame, self.size, interpolation=cv2.INTER_AREA)
+                if not self._put((index, np.ascontiguousarray(frame))):
+                    return
+                index += 1
+            if self._stop.is_set():
+                return
+            if index < self.info.frame_count - FRAME_COUNT_SLACK:
+                self._put(
+                    RecordingError(
+                        f"{self.path.name} is truncated or damaged: only {index} of its "
+                        f"{self.info.frame_count} frames could be read."
+                    )
+                )
+                return
+            self._put(_END)
+        except Exception as exc:  # noqa: BLE001 - handed to the consuming thread
+            self._put(exc)
+        finally:
+            cap.release()
+
+    # -- public --------------------------------------------------------------------------
+    def __iter__(self) -> Iterator[tuple[int, np.ndarray]]:
+        if self._started:
+            raise RuntimeError("a FrameSource can be iterated only once")
+        self._started = True
+        self._thread = threading.Thread(target=self._read, name="frame-reader", daemon=True)
+        self._thread.start()
+        while True:
+            try:
+                item = self._queue.get(timeout=0.5)
+            except queue.Empty:
+                if self._thread.is_alive():
+                    continue
+                return  # closed while iterating
+            if item is _END:
+                return
+            if isinstance(item, BaseException):
+                raise item
+            yield item  # type: ignore[misc]
+
+    def close(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=5.0)
+
+    def __enter__(self) -> FrameSource:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:  # a forgotten source must not keep its thread decoding
+        stop = getattr(self, "_stop", None)
+        if stop is not None:
+            stop.set()
