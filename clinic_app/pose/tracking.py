@@ -1,0 +1,376 @@
+"""Persistent track ids across frames, and repair of whole-body left/right swaps.
+
+Each frame's people are matched to the known tracks by the Hungarian method
+(scipy.optimize.linear_sum_assignment) on a cost that mixes three cues, each in 0..1:
+
+- box overlap: 1 - IoU with the track's box moved by its recent velocity;
+- keypoint distance: mean 2D distance of confident joints, in units of the track's box size
+  (alpha = max side), the allowance growing with the time the track has been lost;
+- appearance: Bhattacharyya distance of hue/saturation histograms of the torso, which keeps
+  the therapist and the child apart when they come close together.
+
+A track missed for up to `max_lost_s` seconds keeps its id and is matched again when the
+person reappears (a child hidden behind the therapist for a moment). The keypoint cue takes
+the smaller of the distances with and without a left/right flip, so that a swapped body is
+still matched to its own track; the swap is then undone (see `repair_swap`).
+
+The whole state is plain JSON (`get_state`/`set_state`), so that a run interrupted between
+two committed chunks resumes with exactly the same ids and decisions. Arrays are kept in
+float64 and written with Python's shortest round-trip float repr: nothing is rounded.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.skeleton import PersonFrame
+
+#: Left/right joint pairs of the BlazePose 33-landmark convention (used when the geometry
+#: core's convention table does not list the convention).
+_BLAZEPOSE33_PAIRS = (
+    (1, 4), (2, 5), (3, 6), (7, 8), (9, 10), (11, 12), (13, 14), (15, 16), (17, 18),
+    (19, 20), (21, 22), (23, 24), (25, 26), (27, 28), (29, 30), (31, 32),
+)
+#: Shoulders and hips of blazepose33: the torso whose colours identify a person.
+TORSO_JOINTS = (11, 12, 23, 24)
+
+_CONF_MIN = 0.3  # a joint below this confidence is not used for matching or swap tests
+_STATE_VERSION = 1
+
+
+def left_right_pairs(convention: str, n_joints: int) -> tuple[tuple[int, int], ...]:
+    """The left/right joint index pairs of a convention (from clinic_app.geometry if known)."""
+    try:
+        from clinic_app.geometry.conventions import get_convention
+
+        conv = get_convention(convention)
+        pairs = getattr(conv, "left_right_pairs", None) or getattr(conv, "lr_pairs", None)
+        if pairs:
+            return tuple((int(a), int(b)) for a, b in pairs)
+    except (ImportError, KeyError, InvalidInput):
+        pass
+    if convention == "blazepose33" or n_joints == 33:
+        return _BLAZEPOSE33_PAIRS
+    raise InvalidInput(f"No left/right joint pairs are known for the convention {convention}.")
+
+
+def flip_permutation(pairs: tuple[tuple[int, int], ...], n_joints: int) -> np.ndarray:
+    """Index array that exchanges each left joint with its right partner."""
+    perm = np.arange(n_joints)
+    for a, b in pairs:
+        perm[a], perm[b] = b, a
+    return perm
+
+
+def repair_swap(person: PersonFrame, perm: np.ndarray) -> None:
+    """Undo a whole-body left/right swap of `person` in place.
+
+    The 2D keypoints and confidences exchange labels. The 3D body of a swapped estimate is a
+    consistent body facing the other way (its left where the image shows the right); relabelling
+    alone would leave a mirror image, so the root-relative depth is negated as well, which with
+    the relabelling is a proper rotation of the body about the vertical axis.
+    """
+    person.keypoints_2d = np.asarray(person.keypoints_2d)[perm].copy()
+    person.confidences = np.asarray(person.confidences)[perm].copy()
+    joints = np.asarray(person.joints_3d)[perm].copy()
+    joints[:, 2] = -joints[:, 2]
+    person.joints_3d = joints
+
+
+def box_iou(a: np.ndarray, b: np.ndarray) -> float:
+    """Intersection over union of two xyxy boxes (px)."""
+    ix = max(0.0, min(a[2], b[2]) - max(a[0], b[0]))
+    iy = max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
+    inter = ix * iy
+    union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
+    return float(inter / union) if union > 0 else 0.0
+
+
+def torso_box(person: PersonFrame, frame_shape: tuple[int, ...]) -> tuple[int, int, int, int] | None:
+    """Pixel region (x0, y0, x1, y1) of the person's torso, clipped to the frame.
+
+    From the confident shoulders and hips where at least three are seen, else the upper middle
+    of the box (where a seated or partly hidden person's torso usually is).
+    """
+    h, w = int(frame_shape[0]), int(frame_shape[1])
+    kp = np.asarray(person.keypoints_2d, dtype=np.float64)
+    conf = np.asarray(person.confidences, dtype=np.float64)
+    idx = [j for j in TORSO_JOINTS if j < kp.shape[0] and conf[j] >= _CONF_MIN]
+    if len(idx) >= 3:
+        pts = kp[idx]
+        x0, y0 = pts.min(axis=0)
+        x1, y1 = pts.max(axis=0)
+        # Shrink towards the centre: the arms and background hug the joint hull.
+        cx, cy, hw, hh = (x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) * 0.35, (y1 - y0) * 0.4
+        x0, x1, y0, y1 = cx - hw, cx + hw, cy - hh, cy + hh
+    else:
+        bx0, by0, bx1, by1 = (float(v) for v in person.box_xyxy)
+        bw, bh = bx1 - bx0, by1 - by0
+        x0, x1, y0, y1 = bx0 + 0.3 * bw, bx1 - 0.3 * bw, by0 + 0.2 * bh, by0 + 0.5 * bh
+    xi0, yi0 = max(0, int(math.floor(x0))), max(0, int(math.floor(y0)))
+    xi1, yi1 = min(w, int(math.ceil(x1))), min(h, int(math.ceil(y1)))
+    if xi1 - xi0 < 3 or yi1 - yi0 < 3:
+        return None
+    return xi0, yi0, xi1, yi1
+
+
+def torso_hsv(person: PersonFrame, frame_bgr: np.ndarray) -> np.ndarray | None:
+    """The torso's pixels in OpenCV HSV (H 0..180, S and V 0..255), shape (n, 3) uint8."""
+    region = torso_box(person, frame_bgr.shape)
+    if region is None:
+        return None
+    import cv2
+
+    x0, y0, x1, y1 = region
+    hsv = cv2.cvtColor(np.ascontiguousarray(frame_bgr[y0:y1, x0:x1]), cv2.COLOR_BGR2HSV)
+    return hsv.reshape(-1, 3)
+
+
+def hs_histogram(hsv_pixels: np.ndarray, h_bins: int = 16, s_bins: int = 8) -> np.ndarray:
+    """Normalised hue/saturation histogram (sums to 1) of HSV pixels, float64."""
+    h = hsv_pixels[:, 0].astype(np.int64) * h_bins // 180
+    s = hsv_pixels[:, 1].astype(np.int64) * s_bins // 256
+    hist = np.bincount(np.clip(h, 0, h_bins - 1) * s_bins + np.clip(s, 0, s_bins - 1),
+                       minlength=h_bins * s_bins).astype(np.float64)
+    return hist / max(1.0, hist.sum())
+
+
+def bhattacharyya(p: np.ndarray, q: np.ndarray) -> float:
+    """Bhattacharyya distance 0 (same) .. 1 (disjoint) of two normalised histograms."""
+    return float(math.sqrt(max(0.0, 1.0 - float(np.sum(np.sqrt(p * q))))))
+
+
+@dataclass(frozen=True)
+class TrackerParams:
+    """Weights and limits of the matching; times in seconds, distances in box sizes."""
+
+    w_iou: float = 0.3
+    w_keypoints: float = 0.4
+    w_appearance: float = 0.3
+    max_cost: float = 0.7
+    max_appearance: float = 0.9  # a pair less alike than this is never the same person
+    occlusion_iou: float = 0.1  # appearance is not learnt while boxes overlap more than this
+    max_lost_s: float = 3.0
+    lost_growth_per_s: float = 1.0  # keypoint allowance grows by this many box sizes per second
+    min_new_score: float = 0.5  # a detection weaker than this does not start a track
+    swap_ratio: float = 0.5  # flipped distance below this fraction of the plain one: swapped
+    min_swap_distance: float = 0.05  # and the plain distance above this (box sizes)
+    swap_max_gap_frames: int = 5  # swaps are judged only against a recent pose
+    appearance_rate: float = 0.1  # how fast the appearance model follows (0..1 per frame)
+
+    def as_dict(self) -> dict[str, float]:
+        return dataclasses.asdict(self)
+
+
+@dataclass
+class _Track:
+    id: int
+    box: np.ndarray  # (4,) float64
+    keypoints: np.ndarray  # (J, 2) float64
+    confidences: np.ndarray  # (J,) float64
+    velocity: np.ndarray  # (2,) px per frame of the box centre
+    last_frame: int
+    hits: int = 1
+    hist: np.ndarray | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "id": self.id, "box": self.box.tolist(), "keypoints": self.keypoints.tolist(),
+            "confidences": self.confidences.tolist(), "velocity": self.velocity.tolist(),
+            "last_frame": self.last_frame, "hits": self.hits,
+            "hist": None if self.hist is None else self.hist.tolist(),
+        }
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> _Track:
+        return cls(
+            id=int(d["id"]), box=np.array(d["box"], np.float64),
+            keypoints=np.array(d["keypoints"], np.float64).reshape(-1, 2),
+            confidences=np.array(d["confidences"], np.float64),
+            velocity=np.array(d["velocity"], np.float64), last_frame=int(d["last_frame"]),
+            hits=int(d["hits"]), hist=None if d["hist"] is None else np.array(d["hist"], np.float64),
+        )
+
+
+@dataclass
+class Tracker:
+    """Gives each person a persistent `track_id` and repairs whole-body left/right swaps.
+
+    Call `update(frame_index, people, frame_bgr)` once per frame, in frame order.
+    """
+
+    fps: float = 30.0
+    params: TrackerParams = field(default_factory=TrackerParams)
+    convention: str = "blazepose33"
+    tracks: list[_Track] = field(default_factory=list)
+    next_id: int = 0
+    swaps_repaired: int = 0
+    _perm: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.fps <= 0:
+            raise InvalidInput("The video's frame rate must be above 0 to track people.")
+
+    def _permutation(self, n_joints: int) -> np.ndarray:
+        if self._perm is None or self._perm.shape[0] != n_joints:
+            self._perm = flip_permutation(left_right_pairs(self.convention, n_joints), n_joints)
+        return self._perm
+
+    # -- matching ---------------------------------------------------------------------
+    def _keypoint_distance(self, track: _Track, kp: np.ndarray, conf: np.ndarray,
+                           perm: np.ndarray | None, shift: np.ndarray | None = None) -> float:
+        """Mean distance (px) of joints confident in both, nan if fewer than three are.
+
+        `shift` (px) moves the track's last keypoints to where its velocity predicts them.
+        """
+        if perm is not None:
+            kp, conf = kp[perm], conf[perm]
+        both = (conf >= _CONF_MIN) & (track.confidences >= _CONF_MIN)
+        if int(both.sum()) < 3:
+            return math.nan
+        ref = track.keypoints[both] if shift is None else track.keypoints[both] + shift
+        return float(np.mean(np.linalg.norm(kp[both] - ref, axis=1)))
+
+    def _cost(self, track: _Track, person: PersonFrame, hist: np.ndarray | None,
+              frame_index: int, perm: np.ndarray) -> float:
+        p = self.params
+        lost = frame_index - track.last_frame
+        predicted = track.box + np.tile(track.velocity * lost, 2)
+        alpha = max(1.0, float(np.max(track.box[2:] - track.box[:2])))
+        allowance = alpha * (1.0 + p.lost_growth_per_s * (lost - 1) / self.fps)
+        box = np.asarray(person.box_xyxy, np.float64)
+        kp = np.asarray(person.keypoints_2d, np.float64)
+        conf = np.asarray(person.confidences, np.float64)
+        shift = track.velocity * lost
+        d_plain = self._keypoint_distance(track, kp, conf, None, shift)
+        d_flip = self._keypoint_distance(track, kp, conf, perm, shift)
+        if math.isnan(d_plain):  # too few joints: box centres stand in
+            d = float(np.linalg.norm((box[:2] + box[2:]) / 2 - (predicted[:2] + predicted[2:]) / 2))
+        else:
+            d = min(d_plain, d_flip)
+        nd = d / allowance
+        if nd >= 1.0:
+            return math.inf
+        app = 0.5 if hist is None or track.hist is None else bhattacharyya(hist, track.hist)
+        if app > p.max_appearance:
+            return math.inf
+        cost = p.w_iou * (1.0 - box_iou(predicted, box)) + p.w_keypoints * nd + p.w_appearance * app
+        return cost if cost <= p.max_cost else math.inf
+
+    def _is_swapped(self, track: _Track, person: PersonFrame, frame_index: int,
+                    perm: np.ndarray) -> bool:
+        p = self.params
+        if frame_index - track.last_frame > p.swap_max_gap_frames:
+            return False
+        kp = np.asarray(person.keypoints_2d, np.float64)
+        conf = np.asarray(person.confidences, np.float64)
+        paired = perm != np.arange(perm.shape[0])
+        d_plain = self._keypoint_distance(track, kp, conf * paired, None)
+        d_flip = self._keypoint_distance(track, kp, conf * paired, perm)
+        if math.isnan(d_plain) or math.isnan(d_flip):
+            return False
+        alpha = max(1.0, float(np.max(track.box[2:] - track.box[:2])))
+        return d_plain > p.min_swap_distance * alpha and d_flip < p.swap_ratio * d_plain
+
+    def update(self, frame_index: int, people: list[PersonFrame],
+               frame_bgr: np.ndarray | None = None) -> list[PersonFrame]:
+        """Set `track_id` on each person (in place), repair swaps, and return the people.
+
+        Detections too weak to start a track and not matched to one are dropped from the
+        returned list (they would be a one-frame ghost in the stored series).
+        """
+        from scipy.optimize import linear_sum_assignment
+
+        p = self.params
+        self.tracks = [t for t in self.tracks
+                       if (frame_index - t.last_frame) / self.fps <= p.max_lost_s]
+        hists: list[np.ndarray | None] = []
+        for person in people:
+            pixels = None if frame_bgr is None else torso_hsv(person, frame_bgr)
+            hists.append(None if pixels is None or len(pixels) == 0 else hs_histogram(pixels))
+        boxes = [np.asarray(q.box_xyxy, np.float64) for q in people]
+        for i in range(len(people)):
+            # Behind someone (their feet higher in the image: further from the camera), the
+            # torso may show the other person: its colours are neither used nor learnt.
+            if any(box_iou(boxes[i], boxes[k]) > p.occlusion_iou and boxes[k][3] >= boxes[i][3]
+                   for k in range(len(people)) if k != i):
+                hists[i] = None
+        matched: dict[int, int] = {}  # person index -> track index
+        if people and self.tracks:
+            perm = self._permutation(np.asarray(people[0].keypoints_2d).shape[0])
+            cost = np.full((len(people), len(self.tracks)), 1e6)
+            for i, person in enumerate(people):
+                for k, track in enumerate(self.tracks):
+                    c = self._cost(track, person, hists[i], frame_index, perm)
+                    if math.isfinite(c):
+                        cost[i, k] = c
+            rows, cols = linear_sum_assignment(cost)
+            matched = {int(i): int(k) for i, k in zip(rows, cols, strict=True) if cost[i, k] < 1e6}
+        kept: list[PersonFrame] = []
+        for i, person in enumerate(people):
+            if i in matched:
+                track = self.tracks[matched[i]]
+                perm = self._permutation(np.asarray(person.keypoints_2d).shape[0])
+                if self._is_swapped(track, person, frame_index, perm):
+                    repair_swap(person, perm)
+                    self.swaps_repaired += 1
+                self._refresh(track, person, hists[i], frame_index)
+            elif person.score >= p.min_new_score:
+                track = self._new_track(person, hists[i], frame_index)
+            else:
+                continue
+            person.track_id = track.id
+            kept.append(person)
+        return kept
+
+    def _new_track(self, person: PersonFrame, hist: np.ndarray | None, frame_index: int) -> _Track:
+        track = _Track(
+            id=self.next_id, box=np.asarray(person.box_xyxy, np.float64).copy(),
+            keypoints=np.asarray(person.keypoints_2d, np.float64).copy(),
+            confidences=np.asarray(person.confidences, np.float64).copy(),
+            velocity=np.zeros(2), last_frame=frame_index, hist=hist,
+        )
+        self.next_id += 1
+        self.tracks.append(track)
+        return track
+
+    def _refresh(self, track: _Track, person: PersonFrame, hist: np.ndarray | None,
+                 frame_index: int) -> None:
+        box = np.asarray(person.box_xyxy, np.float64)
+        gap = max(1, frame_index - track.last_frame)
+        step = ((box[:2] + box[2:]) - (track.box[:2] + track.box[2:])) / 2 / gap
+        track.velocity = 0.5 * track.velocity + 0.5 * step
+        track.box = box.copy()
+        track.keypoints = np.asarray(person.keypoints_2d, np.float64).copy()
+        track.confidences = np.asarray(person.confidences, np.float64).copy()
+        track.last_frame = frame_index
+        track.hits += 1
+        if hist is not None:
+            if track.hist is None:
+                track.hist = hist
+            else:
+                r = self.params.appearance_rate
+                track.hist = (1.0 - r) * track.hist + r * hist
+
+    # -- resume -----------------------------------------------------------------------
+    def get_state(self) -> dict[str, Any]:
+        """Everything needed to continue exactly where this tracker is, as plain JSON."""
+        return {
+            "version": _STATE_VERSION, "next_id": self.next_id,
+            "swaps_repaired": self.swaps_repaired,
+            "tracks": [t.to_json() for t in self.tracks],
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        if int(state.get("version", -1)) != _STATE_VERSION:
+            raise InvalidInput("The saved tracking state is from another version; "
+                               "process the recording again from the start.")
+        self.next_id = int(state["next_id"])
+        self.swaps_repaired = int(state["swaps_repaired"])
+        self.tracks = [_Track.from_json(d) for d in state["tracks"]]

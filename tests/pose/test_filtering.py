@@ -1,0 +1,89 @@
+"""Temporal filtering on constructed series: jitter reduced, short gaps filled, long gaps kept."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.skeleton import SkeletonSeries
+from clinic_app.pose.filtering import FilterParams, fill_gaps, filter_series, one_euro
+
+J = 33
+
+
+def _series(joints: np.ndarray, valid: np.ndarray, fps: float = 30.0,
+            frames: np.ndarray | None = None) -> SkeletonSeries:
+    n = joints.shape[0]
+    frames = np.arange(n, dtype=np.int32) if frames is None else frames
+    kp = joints[..., :2] * 100.0 + 300.0
+    boxes = np.tile(np.array([100, 100, 300, 500], np.float32), (n, 1))
+    conf = np.full((n, J), 0.9, np.float32)
+    joints = joints.copy()
+    joints[~valid] = np.nan
+    return SkeletonSeries(
+        run_id=1, track_id=0, role="child", convention="blazepose33", frames=frames,
+        joints_3d=joints.astype(np.float32), keypoints_2d=kp.astype(np.float32),
+        confidences=conf, boxes=boxes, valid=valid.copy(), fps=fps,
+    )
+
+
+def test_one_euro_reduces_jitter_of_a_still_person() -> None:
+    rng = np.random.default_rng(0)
+    n = 300
+    truth = np.tile(np.linspace(-0.5, 0.5, J)[None, :, None], (n, 1, 3)) + 2.0
+    noisy = truth + rng.normal(0.0, 0.01, truth.shape)
+    series = _series(noisy, np.ones(n, bool))
+    out = filter_series(series)
+    assert out.filtered and not series.filtered
+    raw_err = np.sqrt(np.mean((noisy[30:] - truth[30:]) ** 2))
+    filt_err = np.sqrt(np.mean((out.joints_3d[30:] - truth[30:]) ** 2))
+    assert filt_err < 0.5 * raw_err
+    # The raw series is not modified.
+    np.testing.assert_array_equal(series.joints_3d, noisy.astype(np.float32))
+
+
+def test_one_euro_follows_a_fast_move_with_little_lag() -> None:
+    t = np.arange(60) / 30.0
+    x = np.where(t < 1.0, 0.0, 1.0)[:, None]  # a 1 m step
+    y = one_euro(x, t, min_cutoff_hz=1.5, beta=0.5, d_cutoff_hz=1.0)
+    y_slow = one_euro(x, t, min_cutoff_hz=1.5, beta=0.0, d_cutoff_hz=1.0)
+    after = np.flatnonzero(t >= 1.0)[:5]
+    assert np.all(y[after] > y_slow[after])  # speed raises the cut-off
+    assert y[-1, 0] == pytest.approx(1.0, abs=0.02)
+
+
+def test_short_gap_filled_long_gap_kept() -> None:
+    n = 100
+    line = np.linspace(0.0, 1.0, n)
+    joints = np.repeat(line[:, None, None], J, axis=1).repeat(3, axis=2)
+    valid = np.ones(n, bool)
+    valid[20:25] = False  # 5 frames at 30 fps: filled (max_gap 0.5 s = 15 frames)
+    valid[50:80] = False  # 30 frames: kept missing
+    series = _series(joints, valid)
+    filled = fill_gaps(series, max_gap_frames=15)
+    assert filled.valid[20:25].all()
+    assert not filled.valid[50:80].any()
+    np.testing.assert_allclose(filled.joints_3d[20:25, 0, 0], line[20:25], atol=1e-6)
+    assert np.isnan(filled.joints_3d[60]).all()
+    out = filter_series(series, FilterParams(max_gap_s=0.5))
+    assert out.valid[20:25].all() and not out.valid[50:80].any()
+    assert np.isfinite(out.joints_3d[out.valid]).all()
+
+
+def test_missing_frames_are_made_dense() -> None:
+    n = 10
+    joints = np.zeros((n, J, 3))
+    frames = np.array([0, 1, 2, 3, 6, 7, 8, 9, 10, 11], np.int32)  # 4 and 5 never listed
+    joints[:, :, 0] = frames[:, None]
+    out = fill_gaps(_series(joints, np.ones(n, bool), frames=frames), max_gap_frames=3)
+    np.testing.assert_array_equal(out.frames, np.arange(12))
+    assert out.valid.all()
+    np.testing.assert_allclose(out.joints_3d[4:6, 0, 0], [4.0, 5.0])
+
+
+def test_bad_parameters_are_refused() -> None:
+    with pytest.raises(InvalidInput):
+        FilterParams(min_cutoff_hz=0.0)
+    with pytest.raises(InvalidInput):
+        FilterParams(beta=-1.0)
