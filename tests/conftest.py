@@ -38,3 +38,54 @@ def shared_file(relative: str) -> Path:
     if not path.is_file():
         pytest.skip(f"reference file {relative} not found under {SHARED_DATA}")
     return path
+
+
+def _pg_schema_database(base_url: str, schema: str):
+    """A Database on PostgreSQL whose every connection uses its own fresh `schema`."""
+    from sqlalchemy import create_engine, text
+
+    from clinic_app.persistence.database import open_database
+
+    admin = create_engine(base_url)
+    with admin.begin() as conn:
+        conn.execute(text(f'CREATE SCHEMA "{schema}"'))
+    admin.dispose()
+    return open_database(base_url, connect_args={"options": f"-csearch_path={schema}"})
+
+
+def _pg_drop_schema(base_url: str, schema: str) -> None:
+    from sqlalchemy import create_engine, text
+
+    admin = create_engine(base_url)
+    with admin.begin() as conn:
+        conn.execute(text(f'DROP SCHEMA IF EXISTS "{schema}" CASCADE'))
+    admin.dispose()
+
+
+@pytest.fixture
+def database(tmp_path: Path):
+    """A fresh clinic database migrated to head (clinic_app.persistence.database.Database).
+
+    A SQLite file in tmp_path; where CLINIC_TEST_PG_URL is set (e.g.
+    postgresql+psycopg://clinic:clinic@127.0.0.1:5432/clinic_test), a fresh schema on that
+    PostgreSQL server instead, dropped after the test.
+    """
+    pg_url = os.environ.get("CLINIC_TEST_PG_URL")
+    if pg_url:
+        import uuid
+
+        schema = f"t_{uuid.uuid4().hex[:12]}"
+        db = _pg_schema_database(pg_url, schema)
+        try:
+            yield db
+        finally:
+            db.dispose()
+            _pg_drop_schema(pg_url, schema)
+        return
+    from clinic_app.persistence.database import open_database
+
+    db = open_database(tmp_path / "clinic.sqlite3")
+    try:
+        yield db
+    finally:
+        db.dispose()

@@ -1,0 +1,179 @@
+"""Opening the clinic database: where it lives, engine settings, and upgrading it at start-up.
+
+SQLite (the default, one file in the user's data folder) gets WAL journaling so the GUI can read
+while a recording is processed, foreign keys ON (SQLite's default is OFF) and a busy timeout, so
+a second writer waits instead of failing. Any other SQLAlchemy URL (PostgreSQL for a clinic with
+several workstations) is used as given.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import Engine, create_engine, event, make_url
+from sqlalchemy.exc import ArgumentError, OperationalError, SQLAlchemyError
+from sqlalchemy.orm import Session, sessionmaker
+
+from clinic_app.domain.errors import DatabaseError
+
+log = logging.getLogger(__name__)
+
+#: How long (seconds) a writer waits for another writer's transaction before giving up.
+BUSY_TIMEOUT_S = 30.0
+DB_FILE_NAME = "clinic.sqlite3"
+
+
+def default_db_url() -> str:
+    """CLINIC_DB_URL if set; else clinic.sqlite3 in $CLINIC_APP_HOME; else in the user data dir."""
+    url = os.environ.get("CLINIC_DB_URL")
+    if url:
+        return url
+    home = os.environ.get("CLINIC_APP_HOME")
+    if home:
+        folder = Path(home)
+    else:
+        import platformdirs
+
+        folder = Path(platformdirs.user_data_dir("clinic_app", appauthor=False))
+    return f"sqlite:///{(folder / DB_FILE_NAME).resolve().as_posix()}"
+
+
+def normalise_url(url: str | os.PathLike[str]) -> str:
+    """A URL as given, or a plain file path turned into an absolute sqlite:/// URL."""
+    url = os.fspath(url)
+    if "://" in url:
+        return url
+    return f"sqlite:///{Path(url).expanduser().resolve().as_posix()}"
+
+
+def _install_sqlite_pragmas(engine: Engine) -> None:
+    """Foreign keys, WAL, busy timeout; and transactions that SQLite honours.
+
+    pysqlite opens transactions lazily (only before DML) and never around DDL, which breaks
+    "all or nothing" for migrations and for read-then-write units. We switch its own handling
+    off and emit BEGIN ourselves (SQLAlchemy's documented recipe). A unit that writes begins
+    IMMEDIATE so two writers queue on the busy timeout instead of failing on a stale snapshot.
+    """
+
+    @event.listens_for(engine, "connect")
+    def _on_connect(dbapi_conn: Any, _record: Any) -> None:
+        dbapi_conn.isolation_level = None
+        cur = dbapi_conn.cursor()
+        try:
+            cur.execute("PRAGMA foreign_keys=ON")
+            cur.execute(f"PRAGMA busy_timeout={int(BUSY_TIMEOUT_S * 1000)}")
+            if engine.url.database not in (None, "", ":memory:"):
+                cur.execute("PRAGMA journal_mode=WAL")
+                cur.execute("PRAGMA synchronous=NORMAL")
+        finally:
+            cur.close()
+
+    @event.listens_for(engine, "begin")
+    def _on_begin(conn: Any) -> None:
+        mode = conn.get_execution_options().get("sqlite_begin", "IMMEDIATE")
+        conn.exec_driver_sql(f"BEGIN {mode}")
+
+
+class Database:
+    """An open clinic database: its URL, its engine, and short units of work.
+
+    `session()` yields a Session inside one transaction: committed when the block ends, rolled
+    back (nothing kept) if anything inside raises.
+    """
+
+    def __init__(self, url: str, engine: Engine) -> None:
+        self.url = url
+        self.engine = engine
+        self._sessions = sessionmaker(bind=engine, expire_on_commit=False)
+        self._read_engine = (
+            engine.execution_options(sqlite_begin="DEFERRED") if self.is_sqlite else engine
+        )
+        self._read_sessions = sessionmaker(bind=self._read_engine, expire_on_commit=False)
+
+    @property
+    def is_sqlite(self) -> bool:
+        return self.engine.dialect.name == "sqlite"
+
+    @contextlib.contextmanager
+    def session(self, *, write: bool = True) -> Iterator[Session]:
+        """One transaction. `write=False` (reads only) lets SQLite readers run beside a writer."""
+        factory = self._sessions if write else self._read_sessions
+        with factory() as session:
+            with session.begin():
+                yield session
+
+    def dispose(self) -> None:
+        """Close every pooled connection (before copying or deleting the file)."""
+        self.engine.dispose()
+
+    def __repr__(self) -> str:
+        return f"Database({make_url(self.url).render_as_string(hide_password=True)!r})"
+
+
+def create_db_engine(url: str, **kwargs: Any) -> Engine:
+    """An engine for `url` with the clinic's settings (SQLite pragmas; pre-ping elsewhere)."""
+    try:
+        parsed = make_url(url)
+    except ArgumentError as exc:
+        raise DatabaseError(
+            f"The database address {url!r} is not a valid SQLAlchemy URL or file path.",
+            details=str(exc),
+        ) from exc
+    if parsed.get_backend_name() == "sqlite":
+        if parsed.database and parsed.database != ":memory:":
+            folder = Path(parsed.database).parent
+            try:
+                folder.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise DatabaseError(
+                    f"The database folder {folder} cannot be created: {exc.strerror}."
+                ) from exc
+        kwargs.setdefault("connect_args", {})
+        kwargs["connect_args"].setdefault("timeout", BUSY_TIMEOUT_S)
+        engine = create_engine(parsed, **kwargs)
+        _install_sqlite_pragmas(engine)
+        return engine
+    try:
+        return create_engine(parsed, pool_pre_ping=True, **kwargs)
+    except (ImportError, SQLAlchemyError) as exc:
+        raise DatabaseError(
+            f"The database driver for {parsed.get_backend_name()} is not installed or the URL "
+            "is wrong; for PostgreSQL use postgresql+psycopg://user:password@host/dbname.",
+            details=str(exc),
+        ) from exc
+
+
+def open_database(
+    url: str | os.PathLike[str] | None = None, *, upgrade: bool = True, **engine_kwargs: Any
+) -> Database:
+    """Open (creating if needed) and, unless `upgrade=False`, upgrade the database to head.
+
+    `url` may be a SQLAlchemy URL or a plain file path (taken as SQLite). Raises DatabaseTooNew
+    for a database written by a newer clinic_app, DatabaseError when it cannot be reached.
+    """
+    from clinic_app.persistence import migrate
+
+    resolved = normalise_url(url or default_db_url())
+    engine = create_db_engine(resolved, **engine_kwargs)
+    db = Database(resolved, engine)
+    try:
+        if upgrade:
+            migrate.upgrade(db)
+        else:
+            migrate.check_not_newer(db)
+    except OperationalError as exc:
+        engine.dispose()
+        raise DatabaseError(
+            f"The database at {db!r} cannot be opened; check that the file or server is "
+            "reachable and that you may write to it.",
+            details=str(exc),
+        ) from exc
+    except BaseException:
+        engine.dispose()
+        raise
+    return db

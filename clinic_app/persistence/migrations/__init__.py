@@ -1,0 +1,1 @@
+"""Alembic migrations of the clinic database (shipped inside the package, so wheels carry them)."""

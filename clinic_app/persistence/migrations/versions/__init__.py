@@ -1,0 +1,1 @@
+"""Revisions, named by date: YYYYMMDD_HHMM_<slug>.py."""
