@@ -1,0 +1,391 @@
+"""Placing each reconstructed person in the camera frame: CRMH (eq. 1-2), CRMH-p, metric height.
+
+A body regressor gives every person a root-relative 3D body and a weak-perspective camera
+(s, x, y) relative to the person's box. In the convention used throughout clinic_app a
+root-relative joint X (metres) projects to
+
+    (s * X_xy + (x, y)) * alpha / 2 + c          alpha = max box side (px), c = box centre (px)
+
+Perspective projection through a camera of focal length f (px) with the principal point at the
+image centre agrees with that, to first order, when the root sits at
+
+    d = mu * f / (s * alpha)                                               (eq. 2, mu = 2)
+    t = [d (x alpha / 2 + c_x - w / 2) / f,  d (y alpha / 2 + c_y - h / 2) / f,  d]   (eq. 1)
+
+The paper writes eq. 1 with x_i alpha_i, its x being measured in box sizes; ours is measured in
+half box sizes (the (x, y) of the projection above), hence alpha / 2 here. The result is metres
+in the OpenCV camera frame (x right, y down, z forward).
+
+Three methods share one interface (`Placer`):
+- "crmh": one f for everyone (the original model). A small body reads as a far adult.
+- "crmh-p": f from the person's height through the focal model (the paper's contribution).
+- "metric-height": with the camera's intrinsics known, the root-relative body is scaled to the
+  person's recorded height (stature from bone lengths, geometry.stature) and the translation is
+  solved by confidence-weighted linear least squares against the 2D joints, the way
+  body-fitting code estimates the camera translation.
+
+A person with no height on record keeps the regressor's own scale: crmh-p then uses f of the
+stature the body was regressed with (what the model itself assumed), metric-height does not
+rescale. Neither crashes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.focal import FocalModel
+from clinic_app.domain.processing import PlacementMethod
+from clinic_app.domain.sessions import CameraIntrinsics
+from clinic_app.domain.skeleton import PersonFrame
+from clinic_app.geometry.stature import estimate_stature_m
+
+#: Height used when neither a record nor the body itself gives one (an adult, metres).
+DEFAULT_ADULT_HEIGHT_M = 1.70
+#: Plausible recorded heights (metres): a toddler to a very tall adult.
+MIN_HEIGHT_M, MAX_HEIGHT_M = 0.5, 2.5
+
+
+def box_size_px(box_xyxy: np.ndarray) -> np.ndarray:
+    """alpha = max(x_max - x_min, y_max - y_min) in px, (..., 4) -> (...)."""
+    box = np.asarray(box_xyxy, dtype=np.float64)
+    return np.maximum(box[..., 2] - box[..., 0], box[..., 3] - box[..., 1])
+
+
+def box_centre_px(box_xyxy: np.ndarray) -> np.ndarray:
+    """(..., 4) xyxy -> (..., 2) centre in px."""
+    box = np.asarray(box_xyxy, dtype=np.float64)
+    return np.stack([(box[..., 0] + box[..., 2]) / 2, (box[..., 1] + box[..., 3]) / 2], axis=-1)
+
+
+def depth_from_weak_perspective(
+    s: np.ndarray | float,
+    box_size_px: np.ndarray | float,
+    focal_px: np.ndarray | float,
+    mu: float = 2.0,
+) -> np.ndarray:
+    """Eq. 2: d = mu f / (s alpha), metres. NaN where s * alpha is not positive."""
+    s = np.asarray(s, dtype=np.float64)
+    denom = s * np.asarray(box_size_px, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = mu * np.asarray(focal_px, dtype=np.float64) / denom
+    return np.where(denom > 0, d, np.nan)
+
+
+def focal_from_known_depth(
+    depth_m: np.ndarray | float,
+    s: np.ndarray | float,
+    box_size_px: np.ndarray | float,
+    mu: float = 2.0,
+) -> np.ndarray:
+    """Eq. 2 solved for f: f = Z s alpha / mu (px), from a frame with the person at depth Z (m)."""
+    return (
+        np.asarray(depth_m, dtype=np.float64)
+        * np.asarray(s, dtype=np.float64)
+        * np.asarray(box_size_px, dtype=np.float64)
+        / mu
+    )
+
+
+def translation_from_weak_perspective(
+    cam: np.ndarray,
+    box_xyxy: np.ndarray,
+    image_size: tuple[int, int],
+    focal_px: np.ndarray | float,
+    mu: float = 2.0,
+) -> np.ndarray:
+    """Eq. 1: (..., 3) cam (s, x, y) and (..., 4) boxes -> (..., 3) root translation, metres."""
+    cam = np.asarray(cam, dtype=np.float64)
+    w, h = float(image_size[0]), float(image_size[1])
+    alpha = box_size_px(box_xyxy)
+    centre = box_centre_px(box_xyxy)
+    f = np.asarray(focal_px, dtype=np.float64)
+    d = depth_from_weak_perspective(cam[..., 0], alpha, f, mu)
+    tx = d * (cam[..., 1] * alpha / 2 + centre[..., 0] - w / 2) / f
+    ty = d * (cam[..., 2] * alpha / 2 + centre[..., 1] - h / 2) / f
+    return np.stack([tx, ty, d], axis=-1)
+
+
+def project_points(points_m: np.ndarray, intrinsics: CameraIntrinsics) -> np.ndarray:
+    """Pinhole projection (..., 3) metres, camera frame -> (..., 2) px."""
+    p = np.asarray(points_m, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = intrinsics.fx * p[..., 0] / p[..., 2] + intrinsics.cx
+        v = intrinsics.fy * p[..., 1] / p[..., 2] + intrinsics.cy
+    return np.stack([u, v], axis=-1)
+
+
+def solve_translation_lsq(
+    joints_m: np.ndarray,
+    keypoints_px: np.ndarray,
+    weights: np.ndarray,
+    intrinsics: CameraIntrinsics,
+    *,
+    iterations: int = 3,
+) -> np.ndarray:
+    """Translation t (N, 3) so that joints (N, J, 3) + t project onto keypoints (N, J, 2).
+
+    Each joint gives two equations linear in t, from u = fx (X + tx) / (Z + tz) + cx:
+        fx tx - (u - cx) tz = (u - cx) Z - fx X       (and the same in y)
+    Their residual is the pixel error times (Z + tz), so after a first solve the rows are
+    reweighted by 1 / (Z + tz)^2 (iteratively reweighted), making the fit a confidence-weighted
+    reprojection fit. Joints with NaN or zero weight are ignored; a person with fewer than two
+    usable joints gets NaN.
+    """
+    X = np.asarray(joints_m, dtype=np.float64)
+    uv = np.asarray(keypoints_px, dtype=np.float64)
+    w = np.asarray(weights, dtype=np.float64).copy()
+    usable = np.isfinite(X).all(-1) & np.isfinite(uv).all(-1) & np.isfinite(w) & (w > 0)
+    w = np.where(usable, w, 0.0)
+    X = np.where(usable[..., None], X, 0.0)
+    uv = np.where(usable[..., None], uv, 0.0)
+    du, dv = uv[..., 0] - intrinsics.cx, uv[..., 1] - intrinsics.cy
+    zeros = np.zeros_like(du)
+    fx = np.full_like(du, intrinsics.fx)
+    fy = np.full_like(du, intrinsics.fy)
+    # A: (N, 2J, 3), b: (N, 2J)
+    A = np.concatenate([np.stack([fx, zeros, -du], -1), np.stack([zeros, fy, -dv], -1)], axis=-2)
+    b = np.concatenate(
+        [du * X[..., 2] - intrinsics.fx * X[..., 0], dv * X[..., 2] - intrinsics.fy * X[..., 1]], -1
+    )
+    base_w = np.concatenate([w, w], -1)
+    row_w = base_w
+    t = np.full(X.shape[:-2] + (3,), np.nan)
+    enough = usable.sum(-1) >= 2
+    for _ in range(max(1, iterations)):
+        AtW = np.swapaxes(A, -1, -2) * row_w[..., None, :]
+        lhs = AtW @ A + 1e-12 * np.eye(3)
+        rhs = (AtW @ b[..., None])[..., 0]
+        with np.errstate(invalid="ignore"):
+            t = np.linalg.solve(np.where(enough[..., None, None], lhs, np.eye(3)), rhs[..., None])[
+                ..., 0
+            ]
+        z = np.concatenate([X[..., 2], X[..., 2]], -1) + t[..., 2:3]
+        row_w = base_w / np.maximum(z, 1e-3) ** 2
+    return np.where(enough[..., None], t, np.nan)
+
+
+@runtime_checkable
+class Placer(Protocol):
+    """Places the people of one frame; `place` returns (N, 3) root translations in metres."""
+
+    name: str
+
+    def place(
+        self,
+        people: Sequence[PersonFrame],
+        heights_m: Sequence[float | None],
+        image_size: tuple[int, int],
+    ) -> np.ndarray: ...
+
+
+def _check_heights(people: Sequence[PersonFrame], heights_m: Sequence[float | None]) -> None:
+    if len(heights_m) != len(people):
+        raise InvalidInput(
+            f"Placement needs one height (or None) per person: {len(people)} people, "
+            f"{len(heights_m)} heights."
+        )
+    for h in heights_m:
+        if h is not None and not (MIN_HEIGHT_M <= float(h) <= MAX_HEIGHT_M):
+            raise InvalidInput(
+                f"A recorded height of {float(h):.2f} m is not plausible; enter the height in metres "
+                f"(between {MIN_HEIGHT_M} and {MAX_HEIGHT_M})."
+            )
+
+
+def _stack(people: Sequence[PersonFrame], attr: str, width: int) -> np.ndarray:
+    if not people:
+        return np.zeros((0, width))
+    return np.stack([np.asarray(getattr(p, attr), dtype=np.float64) for p in people])
+
+
+def _own_stature(person: PersonFrame) -> float:
+    """The stature the regressor gave this body (its own scale), or an adult's when unknown."""
+    try:
+        st = float(estimate_stature_m(person.joints_3d, person.convention))
+    except InvalidInput:
+        st = float("nan")
+    return st if np.isfinite(st) and st > 0 else DEFAULT_ADULT_HEIGHT_M
+
+
+@dataclass
+class CrmhPlacer:
+    """Eq. 1-2 with one focal length (px) for everyone: the original CRMH."""
+
+    focal_px: float
+    mu: float = 2.0
+    name: str = PlacementMethod.CRMH.value
+
+    def focal_for(
+        self, people: Sequence[PersonFrame], heights_m: Sequence[float | None]
+    ) -> np.ndarray:
+        return np.full(len(people), float(self.focal_px))
+
+    def body_scale(
+        self, people: Sequence[PersonFrame], heights_m: Sequence[float | None]
+    ) -> np.ndarray:
+        """Factor applied to the root-relative body before adding the translation (1 here)."""
+        return np.ones(len(people))
+
+    def place(
+        self,
+        people: Sequence[PersonFrame],
+        heights_m: Sequence[float | None],
+        image_size: tuple[int, int],
+    ) -> np.ndarray:
+        _check_heights(people, heights_m)
+        if not people:
+            return np.zeros((0, 3))
+        return translation_from_weak_perspective(
+            _stack(people, "cam", 3), _stack(people, "box_xyxy", 4), image_size,
+            self.focal_for(people, heights_m), self.mu,
+        )  # fmt: skip
+
+
+@dataclass
+class CrmhPPlacer(CrmhPlacer):
+    """CRMH-p: eq. 1-2 with f = focal_model.focal_px(height) for each person."""
+
+    focal_model: FocalModel | None = None
+    name: str = PlacementMethod.CRMH_P.value
+
+    def focal_for(
+        self, people: Sequence[PersonFrame], heights_m: Sequence[float | None]
+    ) -> np.ndarray:
+        assert self.focal_model is not None
+        out = np.empty(len(people))
+        for i, (person, h) in enumerate(zip(people, heights_m, strict=True)):
+            height = float(h) if h is not None else _own_stature(person)
+            out[i] = self.focal_model.focal_px(height)
+        return out
+
+
+@dataclass
+class MetricHeightPlacer:
+    """Known intrinsics: scale the body to the recorded height, then least-squares translation.
+
+    `stature_ratio` overrides the joint convention's own ratio (geometry.stature), for a
+    convention whose ratio was fitted on this camera's bodies of known height.
+    """
+
+    intrinsics: CameraIntrinsics
+    mu: float = 2.0
+    stature_ratio: float | None = None
+    iterations: int = 3
+    name: str = PlacementMethod.METRIC_HEIGHT.value
+
+    def body_scale(
+        self, people: Sequence[PersonFrame], heights_m: Sequence[float | None]
+    ) -> np.ndarray:
+        scale = np.ones(len(people))
+        for i, (person, h) in enumerate(zip(people, heights_m, strict=True)):
+            if h is None:
+                continue  # no record: keep the regressor's own scale
+            st = float(
+                estimate_stature_m(person.joints_3d, person.convention, ratio=self.stature_ratio)
+            )
+            if np.isfinite(st) and st > 0:
+                scale[i] = float(h) / st
+        return scale
+
+    def _intrinsics_for(self, image_size: tuple[int, int]) -> CameraIntrinsics:
+        k = self.intrinsics
+        if (k.width, k.height) != (int(image_size[0]), int(image_size[1])):
+            k = k.scaled_to(int(image_size[0]), int(image_size[1]))
+        return k
+
+    def place(
+        self,
+        people: Sequence[PersonFrame],
+        heights_m: Sequence[float | None],
+        image_size: tuple[int, int],
+    ) -> np.ndarray:
+        _check_heights(people, heights_m)
+        if not people:
+            return np.zeros((0, 3))
+        k = self._intrinsics_for(image_size)
+        scale = self.body_scale(people, heights_m)
+        out = np.empty((len(people), 3))
+        for i, person in enumerate(people):
+            joints = np.asarray(person.joints_3d, dtype=np.float64) * scale[i]
+            t = solve_translation_lsq(
+                joints[None], np.asarray(person.keypoints_2d, dtype=np.float64)[None],
+                np.asarray(person.confidences, dtype=np.float64)[None], k, iterations=self.iterations,
+            )[0]  # fmt: skip
+            if not np.isfinite(t).all():
+                # Too few usable 2D joints: fall back to eq. 1-2 with the camera's own focal
+                # length, the body's depth scaled with the body.
+                f = 0.5 * (k.fx + k.fy)
+                t = translation_from_weak_perspective(
+                    person.cam, person.box_xyxy, image_size, f, self.mu
+                )
+                t = t * scale[i]
+            out[i] = t
+        return out
+
+
+def place_joints(
+    placer: Placer,
+    people: Sequence[PersonFrame],
+    heights_m: Sequence[float | None],
+    image_size: tuple[int, int],
+) -> np.ndarray:
+    """(N, J, 3) placed joints (camera frame, metres): scaled root-relative body + translation.
+
+    Also stores each person's translation in `PersonFrame.translation`.
+    """
+    t = placer.place(people, heights_m, image_size)
+    scale_fn = getattr(placer, "body_scale", None)
+    scale = scale_fn(people, heights_m) if scale_fn is not None else np.ones(len(people))
+    out = []
+    for person, ti, si in zip(people, t, scale, strict=True):
+        person.translation = ti
+        out.append(np.asarray(person.joints_3d, dtype=np.float64) * si + ti)
+    return np.stack(out) if out else np.zeros((0, 0, 3))
+
+
+def make_placer(
+    method: PlacementMethod | str,
+    *,
+    focal_model: FocalModel | None = None,
+    focal_px: float | None = None,
+    intrinsics: CameraIntrinsics | None = None,
+    mu: float = 2.0,
+    stature_ratio: float | None = None,
+) -> Placer:
+    """The placer for `method`; InvalidInput with a clear sentence for a bad configuration."""
+    try:
+        m = PlacementMethod(str(method))
+    except ValueError:
+        raise InvalidInput(
+            f"Unknown placement method '{method}'; choose one of "
+            f"{', '.join(p.value for p in PlacementMethod)}."
+        ) from None
+    if not (mu > 0):
+        raise InvalidInput(f"The CRMH depth factor mu must be positive, not {mu}.")
+    if m is PlacementMethod.CRMH:
+        if focal_px is None or not np.isfinite(focal_px) or focal_px <= 0:
+            raise InvalidInput(
+                "CRMH placement needs one focal length in pixels (calibrate it with a person "
+                "standing at a known distance, or choose crmh-p with a focal model)."
+            )
+        return CrmhPlacer(focal_px=float(focal_px), mu=mu)
+    if m is PlacementMethod.CRMH_P:
+        if focal_model is None:
+            raise InvalidInput(
+                "CRMH-p placement needs a focal model; fit one from calibration frames or use "
+                "the paper's model."
+            )
+        return CrmhPPlacer(focal_px=float(focal_px or 0.0), mu=mu, focal_model=focal_model)
+    if intrinsics is None:
+        raise InvalidInput(
+            "Metric-height placement needs the camera's intrinsics; calibrate the camera "
+            "(checkerboard) or enter its factory values first."
+        )
+    if intrinsics.fx <= 0 or intrinsics.fy <= 0:
+        raise InvalidInput("The camera's focal lengths must be positive pixels.")
+    return MetricHeightPlacer(intrinsics=intrinsics, mu=mu, stature_ratio=stature_ratio)
