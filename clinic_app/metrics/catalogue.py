@@ -1,0 +1,71 @@
+"""The measures a session yields: key, unit, whose, and which way is better.
+
+Keys are stable (CSV columns, JSON fields, report rows); labels are in reports/i18n.py.
+Values are stored in the unit named here: degrees, m, m/s, s, % (0..100) or dimensionless.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from clinic_app.metrics.angles import ANGLE_NAMES, SIDES
+
+
+@dataclass(frozen=True)
+class MeasureDef:
+    key: str
+    unit: str  # "deg", "m", "m/s", "s", "%", "" (dimensionless)
+    group: str  # "rom", "smoothness", "activity", "interaction", "coverage"
+    higher_is_better: bool | None  # None: no direction (e.g. a lag)
+    reference: str = ""
+
+
+def _rom_defs() -> list[MeasureDef]:
+    out = []
+    for angle in ANGLE_NAMES:
+        for side in SIDES:
+            out.append(MeasureDef(f"{side}_{angle}_rom", "deg", "rom", True,
+                                  "P95 - P5 of the angle (rom.py)"))
+    for angle in ("shoulder_flexion", "shoulder_abduction"):
+        for side in SIDES:
+            out.append(MeasureDef(f"{side}_{angle}_peak", "deg", "rom", True,
+                                  "P95 of the angle (rom.py)"))
+    return out
+
+
+#: Measures of the child (computed for the therapist too, shown for the child in reports).
+PERSON_MEASURES: tuple[MeasureDef, ...] = (
+    *_rom_defs(),
+    MeasureDef("left_wrist_sparc", "", "smoothness", True, "Balasubramanian et al. 2015"),
+    MeasureDef("right_wrist_sparc", "", "smoothness", True, "Balasubramanian et al. 2015"),
+    MeasureDef("left_wrist_ldlj", "", "smoothness", True, "Hogan & Sternad 2009"),
+    MeasureDef("right_wrist_ldlj", "", "smoothness", True, "Hogan & Sternad 2009"),
+    MeasureDef("quantity_of_motion", "m/s", "activity", None, "Camurri et al. 2004"),
+    MeasureDef("time_active", "%", "activity", None, "share of reconstructed time"),
+)
+
+#: Measures of the pair and of the recording.
+SESSION_MEASURES: tuple[MeasureDef, ...] = (
+    MeasureDef("proximity_median", "m", "interaction", None, "mid-hip distance (proximity.py)"),
+    MeasureDef("proximity_close", "%", "interaction", None, "within 1.2 m (Hall 1966)"),
+    MeasureDef("imitation_distance", "deg", "interaction", False, "DTW (Sakoe & Chiba 1978)"),
+    MeasureDef("imitation_lag", "s", "interaction", None, "best lag, child after therapist"),
+    MeasureDef("coverage_child", "%", "coverage", True, "paper section III-D"),
+    MeasureDef("coverage_therapist", "%", "coverage", True, "paper section III-D"),
+    MeasureDef("coverage_both", "%", "coverage", True, "paper section III-D"),
+)
+
+#: What a report charts across sessions: the child's measures, then the session's.
+REPORT_KEYS: tuple[str, ...] = (
+    *(f"child.{m.key}" for m in PERSON_MEASURES),
+    *(m.key for m in SESSION_MEASURES),
+)
+
+
+def measure_def(key: str) -> MeasureDef:
+    """The definition of "child.left_elbow_flexion_rom", "therapist.x" or "coverage_both"."""
+    name = key.split(".", 1)[1] if "." in key else key
+    for m in (*PERSON_MEASURES, *SESSION_MEASURES):
+        if m.key == name:
+            return m
+    raise KeyError(key)

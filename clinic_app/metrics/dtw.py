@@ -1,0 +1,54 @@
+"""Dynamic time warping with a Sakoe-Chiba band (Sakoe & Chiba 1978, IEEE TASSP 26(1)).
+
+Small and self-contained: the imitation measure aligns a few hundred samples of four angles per
+segment, for which a banded O(n * band) dynamic programme in numpy rows is fast enough and adds
+no compiled dependency.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def dtw_distance(a: np.ndarray, b: np.ndarray, band: int | None = None) -> float:
+    """Mean per-step Euclidean cost along the optimal warping path (units of a and b).
+
+    a: (n, d), b: (m, d); band: the largest |i - j * n / m| allowed (None: unconstrained).
+    Identical inputs give 0. The cost is averaged over the path's steps so that it reads in the
+    input's units (degrees for angle series), whatever the segment's length.
+    """
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    if a.ndim == 1:
+        a = a[:, None]
+    if b.ndim == 1:
+        b = b[:, None]
+    n, m = a.shape[0], b.shape[0]
+    if n == 0 or m == 0:
+        return float("nan")
+    w = max(n, m) if band is None else max(int(band), abs(n - m))
+    inf = np.inf
+    cost = np.full((n + 1, m + 1), inf)
+    steps = np.zeros((n + 1, m + 1))
+    cost[0, 0] = 0.0
+    for i in range(1, n + 1):
+        centre = int(round(i * m / n))
+        lo, hi = max(1, centre - w), min(m, centre + w)
+        local = np.linalg.norm(a[i - 1] - b[lo - 1: hi], axis=1)
+        diag, up = cost[i - 1, lo - 1: hi], cost[i - 1, lo: hi + 1]
+        diag_steps, up_steps = steps[i - 1, lo - 1: hi], steps[i - 1, lo: hi + 1]
+        best = np.where(diag <= up, diag, up)
+        best_steps = np.where(diag <= up, diag_steps, up_steps)
+        row = cost[i]
+        row_steps = steps[i]
+        for k in range(hi - lo + 1):  # the left neighbour is in this row: sequential
+            j = lo + k
+            left = row[j - 1]
+            if left < best[k]:
+                row[j] = local[k] + left
+                row_steps[j] = row_steps[j - 1] + 1
+            else:
+                row[j] = local[k] + best[k]
+                row_steps[j] = best_steps[k] + 1
+    total = cost[n, m]
+    return float(total / steps[n, m]) if np.isfinite(total) else float("nan")

@@ -1,0 +1,85 @@
+"""Data-quality flags of one session: is this session's reconstruction trustworthy?
+
+A flagged session is still shown in the progress charts (marked), but it does not enter the
+trend line. Flags:
+
+- low-coverage: the child is reconstructed in less than MIN_CHILD_COVERAGE of the frames;
+- low-confidence: the median landmark confidence over the child's valid frames is below
+  MIN_MEDIAN_CONFIDENCE (the backend's own 0..1 visibility/score);
+- implausible-bones: a median bone length (upper arm, forearm, thigh, shank; both sides
+  pooled) is outside BONE_RATIO_BOUNDS times the length expected from the recorded height
+  (segment proportions of Drillis & Contini 1966, see joints.BONE_STATURE_RATIO). A child placed
+  with an adult-sized body (see ARCHITECTURE: BlazePose's world landmarks are adult-sized) is
+  caught here;
+- no-child: no frame with the child at all.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from clinic_app.metrics.joints import BONE_STATURE_RATIO, JointIndex
+
+MIN_CHILD_COVERAGE = 0.5
+MIN_MEDIAN_CONFIDENCE = 0.5
+BONE_RATIO_BOUNDS = (0.7, 1.4)
+
+LOW_COVERAGE = "low-coverage"
+LOW_CONFIDENCE = "low-confidence"
+IMPLAUSIBLE_BONES = "implausible-bones"
+NO_CHILD = "no-child"
+
+
+@dataclass(frozen=True)
+class Quality:
+    flags: tuple[str, ...]
+    median_confidence: float
+    bone_ratios: dict[str, float] = field(default_factory=dict)  # measured / expected
+
+    @property
+    def poor(self) -> bool:
+        return bool(self.flags)
+
+
+def median_bone_lengths(joints: np.ndarray, valid: np.ndarray, idx: JointIndex
+                        ) -> dict[str, float]:
+    """Median length (m) of each bone of BONE_STATURE_RATIO over valid frames, sides pooled."""
+    j = np.asarray(joints, dtype=np.float64)[np.asarray(valid, dtype=bool)]
+    out: dict[str, float] = {}
+    for bone, (left, right, _) in BONE_STATURE_RATIO.items():
+        lengths = [np.linalg.norm(j[:, idx[a]] - j[:, idx[b]], axis=1) for a, b in (left, right)]
+        pooled = np.concatenate(lengths) if lengths else np.zeros(0)
+        pooled = pooled[np.isfinite(pooled)]
+        out[bone] = float(np.median(pooled)) if pooled.size else float("nan")
+    return out
+
+
+def bone_ratios(joints: np.ndarray, valid: np.ndarray, idx: JointIndex, height_m: float
+                ) -> dict[str, float]:
+    """Measured / expected length per bone for a person of height_m metres."""
+    lengths = median_bone_lengths(joints, valid, idx)
+    return {bone: lengths[bone] / (BONE_STATURE_RATIO[bone][2] * height_m) for bone in lengths}
+
+
+def assess_quality(child_coverage: float, child_confidences: np.ndarray | None,
+                   child_joints: np.ndarray | None, child_valid: np.ndarray | None,
+                   idx: JointIndex | None, child_height_m: float | None) -> Quality:
+    """The flags of one session from the child's reconstruction (coverage 0..1)."""
+    if child_joints is None or child_valid is None or not np.any(child_valid):
+        return Quality((NO_CHILD, LOW_COVERAGE), float("nan"))
+    flags: list[str] = []
+    if not child_coverage >= MIN_CHILD_COVERAGE:
+        flags.append(LOW_COVERAGE)
+    conf = np.asarray(child_confidences, dtype=np.float64)[np.asarray(child_valid, dtype=bool)]
+    median_conf = float(np.nanmedian(conf)) if conf.size else float("nan")
+    if not median_conf >= MIN_MEDIAN_CONFIDENCE:
+        flags.append(LOW_CONFIDENCE)
+    ratios: dict[str, float] = {}
+    if child_height_m and idx is not None:
+        ratios = bone_ratios(child_joints, child_valid, idx, child_height_m)
+        lo, hi = BONE_RATIO_BOUNDS
+        if any(np.isfinite(r) and not lo <= r <= hi for r in ratios.values()):
+            flags.append(IMPLAUSIBLE_BONES)
+    return Quality(tuple(flags), median_conf, ratios)
