@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from clinic_app.domain.errors import InvalidInput
 from clinic_app.metrics.angles import joint_angles
 from clinic_app.metrics.joints import joint_index
 from clinic_app.metrics.rom import range_of_motion
@@ -92,5 +93,5 @@ def test_rom_ignores_outliers_and_needs_enough_frames() -> None:
 
 def test_kinect_and_unknown_conventions() -> None:
     assert joint_index("kinect_v2")["left_wrist"] == 6
-    with pytest.raises(ValueError, match="no joint table"):
+    with pytest.raises(InvalidInput, match="Unknown skeleton convention"):
         joint_index("no-such-skeleton")

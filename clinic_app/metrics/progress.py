@@ -1,0 +1,108 @@
+"""Progress across sessions: each measure over time with a least-squares trend and its uncertainty.
+
+For one measure of one child, the sessions give points (date, value). The trend is the ordinary
+least-squares line value = a + b * t, t in months (30.4375 days) since the first session, fitted
+on the sessions of good data quality only; sessions with a quality flag are kept as points (the
+report draws them hollow and lists their flags) but do not move the line. The slope's standard
+error is the usual OLS one, SE(b) = sqrt( sum r_i^2 / (n - 2) / sum (t_i - t_mean)^2 ), and its
+95 % confidence interval uses Student's t with n - 2 degrees of freedom; with fewer than three
+good sessions there is a line (two points) or nothing, and no interval.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+DAYS_PER_MONTH = 30.4375
+CONFIDENCE = 0.95
+
+
+@dataclass(frozen=True)
+class ProgressPoint:
+    session_id: int
+    day: dt.date
+    value: float
+    poor_quality: bool = False
+    flags: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Trend:
+    """value = intercept + slope_per_month * months since first_day (good sessions only)."""
+
+    first_day: dt.date
+    intercept: float
+    slope_per_month: float
+    slope_se: float  # NaN with fewer than 3 points
+    ci_low: float
+    ci_high: float
+    n: int
+    r2: float
+
+    def value_on(self, day: dt.date) -> float:
+        return self.intercept + self.slope_per_month * months_between(self.first_day, day)
+
+    @property
+    def significant(self) -> bool:
+        """The 95 % interval of the slope excludes zero."""
+        return bool(np.isfinite(self.ci_low) and (self.ci_low > 0 or self.ci_high < 0))
+
+
+@dataclass(frozen=True)
+class MeasureProgress:
+    key: str
+    points: tuple[ProgressPoint, ...]
+    trend: Trend | None
+
+    @property
+    def first(self) -> ProgressPoint | None:
+        good = [p for p in self.points if math.isfinite(p.value)]
+        return good[0] if good else None
+
+    @property
+    def last(self) -> ProgressPoint | None:
+        good = [p for p in self.points if math.isfinite(p.value)]
+        return good[-1] if good else None
+
+
+def months_between(a: dt.date, b: dt.date) -> float:
+    return (b - a).days / DAYS_PER_MONTH
+
+
+def fit_trend(points: Sequence[ProgressPoint]) -> Trend | None:
+    """The OLS trend over good-quality points with a finite value; None with fewer than two
+    distinct days."""
+    from scipy import stats
+
+    good = sorted((p for p in points if not p.poor_quality and math.isfinite(p.value)),
+                  key=lambda p: p.day)
+    if len({p.day for p in good}) < 2:
+        return None
+    first = good[0].day
+    t = np.array([months_between(first, p.day) for p in good])
+    y = np.array([p.value for p in good])
+    n = t.size
+    t_mean, y_mean = t.mean(), y.mean()
+    sxx = float(np.sum((t - t_mean) ** 2))
+    slope = float(np.sum((t - t_mean) * (y - y_mean)) / sxx)
+    intercept = float(y_mean - slope * t_mean)
+    resid = y - (intercept + slope * t)
+    ss_tot = float(np.sum((y - y_mean) ** 2))
+    r2 = 1.0 - float(np.sum(resid ** 2)) / ss_tot if ss_tot > 0 else 1.0
+    if n >= 3:
+        se = math.sqrt(float(np.sum(resid ** 2)) / (n - 2) / sxx)
+        half = float(stats.t.ppf(0.5 + CONFIDENCE / 2, n - 2)) * se
+        lo, hi = slope - half, slope + half
+    else:
+        se = lo = hi = float("nan")
+    return Trend(first, intercept, slope, se, lo, hi, n, r2)
+
+
+def measure_progress(key: str, points: Sequence[ProgressPoint]) -> MeasureProgress:
+    ordered = tuple(sorted(points, key=lambda p: (p.day, p.session_id)))
+    return MeasureProgress(key, ordered, fit_trend(ordered))
