@@ -1,0 +1,167 @@
+"""Roles on constructed frames: suit colour, geometry of the floor, manual override, resume."""
+
+from __future__ import annotations
+
+import json
+
+import cv2
+import numpy as np
+import pytest
+
+from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.skeleton import PersonFrame, RoleCue
+from clinic_app.geometry.conventions import get_convention
+from clinic_app.geometry.stature import estimate_stature_m
+from clinic_app.pose.roles import RoleAssigner, RoleParams, foot_height_ratio, suit_fraction
+
+CONV = get_convention("blazepose33")
+IMAGE = (640, 480)  # width, height
+SUIT_BGR = (160, 50, 30)  # a dark saturated blue: OpenCV HSV about (113, 207, 160)
+SHIRT_BGR = (60, 90, 200)  # a red-orange shirt
+
+
+def _standing_body() -> np.ndarray:
+    """A standing blazepose33 body (metres, y down, hip centre at the origin), 1.4 m of stature."""
+    y = {"nose": -0.72, "eye": -0.75, "ear": -0.73, "mouth": -0.68, "shoulder": -0.50,
+         "elbow": -0.22, "wrist": 0.02, "hand": 0.08, "hip": 0.0, "knee": 0.40, "ankle": 0.80,
+         "heel": 0.83, "foot_index": 0.84}
+    joints = np.zeros((33, 3))
+    for i, name in enumerate(CONV.joints):
+        side = -1.0 if name.startswith("left") or name.endswith("left") else 1.0
+        if name == "nose":
+            side = 0.0
+        part = next((k for k in ("foot_index", "shoulder", "elbow", "wrist", "hip", "knee",
+                                 "ankle", "heel", "eye", "ear", "mouth", "nose") if k in name), "hand")
+        width = {"shoulder": 0.18, "elbow": 0.22, "wrist": 0.24, "hand": 0.25, "hip": 0.1,
+                 "knee": 0.1, "ankle": 0.1, "heel": 0.1, "foot_index": 0.12}.get(part, 0.04)
+        joints[i] = (side * width, y[part], 0.0)
+    return joints
+
+
+BODY = _standing_body()
+OWN = float(estimate_stature_m(BODY, CONV))
+
+
+def _person(track_id: int, box: tuple[float, float, float, float], cam_y: float = 0.0,
+            s: float = 0.9) -> PersonFrame:
+    x0, y0, x1, y1 = box
+    alpha = max(x1 - x0, y1 - y0)
+    centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+    kp = (s * BODY[:, :2] + (0.0, cam_y)) * alpha / 2 + centre
+    return PersonFrame(
+        box_xyxy=np.array(box, np.float32), keypoints_2d=kp.astype(np.float32),
+        confidences=np.full(33, 0.9, np.float32), joints_3d=BODY.astype(np.float32),
+        cam=np.array([s, 0.0, cam_y], np.float32), track_id=track_id,
+    )
+
+
+def _person_with_floor(track_id: int, x0: float, height_m: float, camera_height_m: float,
+                       size: float) -> PersonFrame:
+    """A person whose feet, scaled to height_m, are camera_height_m below the camera."""
+    s, mu = 0.9, 2.0
+    box = (x0, 240 - size / 2, x0 + size * 0.5, 240 + size / 2)  # centred vertically: c_y = h/2
+    target_r = camera_height_m / height_m
+    foot_y = float(np.mean(BODY[[27, 28, 29, 30], 1]))
+    t_y = target_r * OWN - foot_y
+    cam_y = 2 * s * t_y / mu  # eq. 1 with c_y = h/2: t_y = mu * cam_y / (2 s)
+    return _person(track_id, box, cam_y=cam_y, s=s)
+
+
+def _frame(people_colours: list[tuple[PersonFrame, tuple[int, int, int]]]) -> np.ndarray:
+    img = np.full((IMAGE[1], IMAGE[0], 3), 200, np.uint8)
+    for person, bgr in people_colours:
+        x0, y0, x1, y1 = (int(v) for v in person.box_xyxy)
+        img[max(0, y0):y1, max(0, x0):x1] = bgr
+    return img
+
+
+def test_suit_fraction_matches_opencv_in_range() -> None:
+    rng = np.random.default_rng(1)
+    bgr = rng.integers(0, 256, (50, 50, 3), dtype=np.uint8)
+    hsv = cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV)
+    params = RoleParams()
+    mask = cv2.inRange(hsv, np.array(params.suit_hsv_low), np.array(params.suit_hsv_high))
+    assert suit_fraction(hsv.reshape(-1, 3), params) == pytest.approx((mask > 0).mean())
+
+
+def test_therapist_found_by_the_blue_suit_and_child_is_the_other() -> None:
+    roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
+    for _ in range(10):
+        child, therapist = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
+        roles.observe([child, therapist], _frame([(child, SHIRT_BGR), (therapist, SUIT_BGR)]), IMAGE)
+    assert roles.decide() == {0: ("child", RoleCue.SUIT), 1: ("therapist", RoleCue.SUIT)}
+
+
+def test_suit_range_is_configurable_per_clinic() -> None:
+    # A clinic whose therapists wear red: the default blue range finds nobody.
+    red = RoleParams(suit_hsv_low=(0, 120, 50), suit_hsv_high=(10, 255, 255))
+    default = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
+    clinic = RoleAssigner(heights={"child": 1.1, "therapist": 1.7}, params=red)
+    for _ in range(10):
+        a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
+        frame = _frame([(a, (200, 200, 200)), (b, (20, 20, 200))])
+        default.observe([a, b], frame, IMAGE)
+        clinic.observe([a, b], frame, IMAGE)
+    assert clinic.decide()[1] == ("therapist", RoleCue.SUIT)
+    assert all(cue != RoleCue.SUIT for _, cue in default.decide().values())
+
+
+def test_geometry_decides_when_no_suit_is_seen() -> None:
+    rng = np.random.default_rng(5)
+    roles = RoleAssigner(heights={"child": 1.10, "therapist": 1.75})
+    for _ in range(30):
+        cam_h = 1.0 + rng.normal(0, 0.01)
+        # Track 0 is the therapist here (listed first, seen as often): only geometry can tell.
+        therapist = _person_with_floor(0, 380, 1.75, cam_h, size=300 + rng.normal(0, 5))
+        child = _person_with_floor(1, 60, 1.10, cam_h, size=260 + rng.normal(0, 5))
+        roles.observe([therapist, child], None, IMAGE)
+    a_child, a_therapist, n = roles.geometry_scores(1, 0)
+    assert n == 30 and a_child < 0.05 < a_therapist
+    assert roles.decide() == {0: ("therapist", RoleCue.GEOMETRY), 1: ("child", RoleCue.GEOMETRY)}
+
+
+def test_foot_height_ratio_scales_to_the_floor() -> None:
+    p = _person_with_floor(0, 100, 1.3, 0.9, size=280)
+    assert foot_height_ratio(p, IMAGE) * 1.3 == pytest.approx(0.9, abs=1e-4)
+
+
+def test_geometry_without_a_clear_margin_leaves_roles_unknown() -> None:
+    roles = RoleAssigner(heights={"child": 1.5, "therapist": 1.5})  # nothing to tell apart
+    for _ in range(20):
+        roles.observe([_person_with_floor(0, 380, 1.5, 1.0, 300),
+                       _person_with_floor(1, 60, 1.5, 1.0, 260)], None, IMAGE)
+    assert roles.decide() == {0: ("unknown", RoleCue.UNKNOWN), 1: ("unknown", RoleCue.UNKNOWN)}
+
+
+def test_manual_override_wins_over_the_suit() -> None:
+    roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7}, manual={1: "child"})
+    for _ in range(10):
+        a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
+        roles.observe([a, b], _frame([(a, SHIRT_BGR), (b, SUIT_BGR)]), IMAGE)
+    decided = roles.decide()
+    assert decided[1] == ("child", RoleCue.MANUAL)
+    assert decided[0] == ("therapist", RoleCue.MANUAL)
+
+
+def test_single_person_in_a_session_without_therapist() -> None:
+    roles = RoleAssigner(heights={"child": 1.1})
+    roles.observe([_person(4, (50, 100, 200, 400))], None, IMAGE)
+    assert roles.decide() == {4: ("child", RoleCue.ONLY_PERSON)}
+
+
+def test_state_round_trip_gives_the_same_decision() -> None:
+    roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
+    for k in range(10):
+        a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
+        roles.observe([a, b], _frame([(a, SHIRT_BGR), (b, SUIT_BGR if k % 3 else SHIRT_BGR)]), IMAGE)
+    again = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
+    again.set_state(json.loads(json.dumps(roles.get_state())))
+    assert again.decide() == roles.decide()
+    assert again.get_state() == roles.get_state()
+
+
+def test_bad_colour_range_is_refused() -> None:
+    with pytest.raises(InvalidInput):
+        RoleParams(suit_hsv_low=(200, 0, 0))
+    with pytest.raises(InvalidInput):
+        RoleParams(suit_hsv_low=(150, 0, 0), suit_hsv_high=(90, 255, 255))
