@@ -1,0 +1,122 @@
+"""Checks of what a user typed, each failing with one sentence that says how to fix it."""
+
+from __future__ import annotations
+
+import datetime as dt
+import math
+import re
+from typing import Any
+
+from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.patients import MAX_HEIGHT_M, MIN_HEIGHT_M, HeightSource, Role, Sex
+
+_CODE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,31}$")
+_YEAR_MONTH = re.compile(r"^(\d{4})-(\d{2})$")
+
+
+def code(value: Any) -> str:
+    """A pseudonymous patient code such as C017: 1-32 letters, digits, '-', '_' or '.'."""
+    text = str(value or "").strip()
+    if not _CODE.match(text):
+        raise InvalidInput(
+            f"The patient code {text!r} is not valid: use 1 to 32 letters, digits, '-', '_' or "
+            "'.', starting with a letter or digit (a pseudonym such as C017, never a name)."
+        )
+    return text
+
+
+def role(value: Any) -> Role:
+    try:
+        return Role(str(value).strip().lower())
+    except ValueError:
+        raise InvalidInput(
+            f"The role {value!r} is not known: use {' or '.join(r.value for r in Role)}."
+        ) from None
+
+
+def sex(value: Any) -> Sex | None:
+    if value is None or str(value).strip() == "":
+        return None
+    try:
+        return Sex(str(value).strip().lower())
+    except ValueError:
+        raise InvalidInput(
+            f"The sex {value!r} is not known: use {', '.join(s.value for s in Sex)} or leave it out."
+        ) from None
+
+
+def height_source(value: Any) -> HeightSource:
+    try:
+        return HeightSource(str(value).strip().lower())
+    except ValueError:
+        raise InvalidInput(
+            f"The height source {value!r} is not known: use "
+            f"{' or '.join(s.value for s in HeightSource)}."
+        ) from None
+
+
+def today() -> dt.date:
+    return dt.date.today()
+
+
+def past_date(value: Any, what: str) -> dt.date:
+    """A date (or ISO text YYYY-MM-DD) that is not in the future."""
+    if isinstance(value, dt.datetime):
+        value = value.date()
+    if isinstance(value, str):
+        try:
+            value = dt.date.fromisoformat(value.strip())
+        except ValueError:
+            raise InvalidInput(
+                f"The {what} {value!r} is not a date; write it as YYYY-MM-DD, e.g. 2026-03-14."
+            ) from None
+    if not isinstance(value, dt.date):
+        raise InvalidInput(f"The {what} must be a date (YYYY-MM-DD).")
+    if value > today():
+        raise InvalidInput(f"The {what} {value.isoformat()} is in the future; check the date.")
+    return value
+
+
+def birth_year_month(value: Any) -> str | None:
+    """'YYYY-MM', not in the future, after 1900; None when not given."""
+    if value is None or str(value).strip() == "":
+        return None
+    text = str(value).strip()
+    match = _YEAR_MONTH.match(text)
+    if not match or not 1 <= int(match.group(2)) <= 12 or int(match.group(1)) < 1900:
+        raise InvalidInput(
+            f"The birth month {text!r} is not valid; write year and month as YYYY-MM, e.g. 2019-04."
+        )
+    now = today()
+    if (int(match.group(1)), int(match.group(2))) > (now.year, now.month):
+        raise InvalidInput(f"The birth month {text} is in the future; check the date.")
+    return text
+
+
+def first_day(year_month: str | None) -> dt.date | None:
+    if not year_month:
+        return None
+    year, month = year_month.split("-")
+    return dt.date(int(year), int(month), 1)
+
+
+def height_m(value: Any) -> float:
+    """A height in metres within the range a person in the clinic can have."""
+    try:
+        h = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInput(f"The height {value!r} is not a number; give it in metres, e.g. 1.12.") from None
+    if not math.isfinite(h) or not MIN_HEIGHT_M <= h <= MAX_HEIGHT_M:
+        hint = " (it looks like centimetres: divide by 100)" if 45 <= h <= 230 else ""
+        raise InvalidInput(
+            f"A height of {value} m is outside {MIN_HEIGHT_M:.2f}-{MAX_HEIGHT_M:.2f} m{hint}; "
+            "give the height in metres."
+        )
+    return h
+
+
+def text(value: Any, what: str, max_len: int) -> str:
+    result = "" if value is None else str(value)
+    if len(result) > max_len:
+        raise InvalidInput(f"The {what} is too long ({len(result)} characters; at most {max_len}).")
+    return result

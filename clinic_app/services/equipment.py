@@ -1,0 +1,184 @@
+"""Recordings, cameras and focal models: what the pipeline needs besides the patient records.
+
+A recording is checked completely (exists, readable, a video, not imported before) before
+anything is stored. The focal model is CRMH-p's f(height_m) = slope * height_m + intercept (px);
+the paper's model is installed as the active one by the first migration.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+from clinic_app.domain.errors import DuplicateError, InvalidInput, NotFound
+from clinic_app.domain.focal import FocalModel
+from clinic_app.domain.sessions import Camera, CameraIntrinsics, SessionRecording
+from clinic_app.persistence import audit, records
+from clinic_app.persistence.database import Database
+
+CAMERA_NAME_MAX = 100
+
+
+def import_recording(
+    db: Database,
+    session_id: int,
+    path: str | os.PathLike[str],
+    *,
+    camera_name: str | None = None,
+) -> SessionRecording:
+    """Register a video file of a session (its fps, frames, size and sha256, read from the file).
+
+    The camera is looked up by name and created (with the video's image size) if new.
+    RecordingError for a missing, unreadable or non-video file, DuplicateError for a file whose
+    content was imported before; in both cases nothing is stored.
+    """
+    from clinic_app.io.video import probe_video, sha256_of
+
+    with db.session(write=False) as s:
+        records.get_session(s, int(session_id))  # NotFound before reading a large file
+    file = Path(path).expanduser()
+    info = probe_video(file)
+    digest = sha256_of(file)
+    if camera_name is not None:
+        camera_name = _camera_name(camera_name)
+    with db.session() as s:
+        session = records.get_session(s, int(session_id))
+        existing = records.recording_by_sha256(s, digest)
+        if existing is not None:
+            raise DuplicateError(
+                f"{file.name} was already imported (recording {existing.id} of session "
+                f"{existing.session_id}); the same file is not imported twice."
+            )
+        camera_id = None
+        if camera_name:
+            camera = records.camera_by_name(s, camera_name) or records.insert_camera(
+                s, Camera(id=None, name=camera_name, width=info.width, height=info.height)
+            )
+            camera_id = camera.id
+        rec = records.insert_recording(
+            s,
+            session_id=session.id,
+            file_path=str(file.resolve()),
+            sha256=digest,
+            fps=info.fps,
+            frame_count=info.frame_count,
+            width=info.width,
+            height=info.height,
+            duration_s=info.duration_s,
+            camera_id=camera_id,
+        )
+        child = records.patient_by_id(s, session.child_id)
+        audit.record(s, entity="recording", entity_id=rec.id, action="create",
+                     patient_code=child.code if child else None, after=rec)
+        return rec
+
+
+def list_recordings(db: Database, session_id: int | None = None) -> list[SessionRecording]:
+    with db.session(write=False) as s:
+        if session_id is not None:
+            records.get_session(s, int(session_id))
+        return records.list_recordings(s, int(session_id) if session_id is not None else None)
+
+
+def get_recording(db: Database, recording_id: int) -> SessionRecording:
+    with db.session(write=False) as s:
+        return records.recording(s, int(recording_id))
+
+
+# -- cameras --------------------------------------------------------------------------------
+
+
+def _camera_name(name: str) -> str:
+    text = str(name or "").strip()
+    if not text or len(text) > CAMERA_NAME_MAX:
+        raise InvalidInput(f"A camera name must be 1 to {CAMERA_NAME_MAX} characters.")
+    return text
+
+
+def _positive(value: float | int | None, what: str) -> None:
+    if value is not None and not (math.isfinite(float(value)) and float(value) > 0):
+        raise InvalidInput(f"The camera's {what} must be a positive number, not {value}.")
+
+
+def add_camera(
+    db: Database,
+    name: str,
+    *,
+    width: int | None = None,
+    height: int | None = None,
+    intrinsics: CameraIntrinsics | None = None,
+    distortion: Sequence[float] | None = None,
+) -> Camera:
+    """A camera by name, with its image size in px and, if known, intrinsics and distortion."""
+    name = _camera_name(name)
+    _positive(width, "image width")
+    _positive(height, "image height")
+    if intrinsics is not None:
+        for what in ("fx", "fy", "width", "height"):
+            _positive(getattr(intrinsics, what), what)
+    dist = None
+    if distortion is not None:
+        dist = tuple(float(d) for d in distortion)
+        if len(dist) not in (4, 5, 8, 12, 14) or not all(math.isfinite(d) for d in dist):
+            raise InvalidInput(
+                "Distortion must be 4, 5, 8, 12 or 14 finite OpenCV coefficients (k1 k2 p1 p2 k3...)."
+            )
+    with db.session() as s:
+        if records.camera_by_name(s, name) is not None:
+            raise DuplicateError(f"A camera named {name!r} already exists.")
+        return records.insert_camera(
+            s, Camera(id=None, name=name, width=width, height=height,
+                      intrinsics=intrinsics, distortion=dist)
+        )
+
+
+def get_camera(db: Database, name_or_id: str | int) -> Camera:
+    with db.session(write=False) as s:
+        cam = records.camera_by_name(s, str(name_or_id).strip())
+        if cam is None and str(name_or_id).strip().isdigit():
+            cam = records.camera_by_id(s, int(name_or_id))
+        if cam is None:
+            raise NotFound(f"There is no camera {name_or_id!r}.")
+        return cam
+
+
+def list_cameras(db: Database) -> list[Camera]:
+    with db.session(write=False) as s:
+        return records.list_cameras(s)
+
+
+# -- focal models ---------------------------------------------------------------------------
+
+
+def active_focal_model(db: Database, camera_id: int | None = None) -> FocalModel:
+    """The model CRMH-p uses: the camera's own active one, else the active general one."""
+    with db.session(write=False) as s:
+        model = records.active_focal_model(s, camera_id)
+    if model is None:
+        raise NotFound(
+            "No focal model is active; fit one with `clinic-app focal fit` or activate one."
+        )
+    return model
+
+
+def save_focal_model(db: Database, model: FocalModel, *, activate: bool = True) -> FocalModel:
+    """Store a fitted model; with `activate` it becomes the one used for its camera (or all)."""
+    if not (math.isfinite(model.slope) and math.isfinite(model.intercept)):
+        raise InvalidInput("A focal model's slope and intercept must be finite numbers.")
+    if model.slope <= 0:
+        raise InvalidInput(
+            f"A focal model must grow with height (slope {model.slope:g} px/m is not positive)."
+        )
+    if not model.name.strip():
+        raise InvalidInput("A focal model needs a name.")
+    with db.session() as s:
+        if model.camera_id is not None and records.camera_by_id(s, model.camera_id) is None:
+            raise NotFound(f"There is no camera {model.camera_id}.")
+        return records.insert_focal_model(s, model, activate=activate)
+
+
+def list_focal_models(db: Database) -> list[FocalModel]:
+    with db.session(write=False) as s:
+        return records.list_focal_models(s)
