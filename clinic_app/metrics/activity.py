@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from clinic_app.metrics.joints import JOINT_NAMES, JointIndex
-from clinic_app.metrics.signals import contiguous_runs, lowpass, velocity
+from clinic_app.metrics.signals import contiguous_runs, densify, lowpass, velocity
 
 ACTIVE_SPEED_M_S = 0.10
 
@@ -30,23 +30,28 @@ class Activity:
 
 
 def body_speed(joints: np.ndarray, frames: np.ndarray, valid: np.ndarray, fs: float,
-               idx: JointIndex) -> np.ndarray:
-    """(N,) mean joint speed in m/s per frame; NaN outside runs of >= 5 valid frames."""
+               idx: JointIndex) -> tuple[np.ndarray, np.ndarray]:
+    """Mean joint speed (m/s) per frame of the session's span, and where it was observed.
+
+    Returns (speed (M,), observed (M,)) over every frame from the first to the last valid one;
+    speed is NaN in long gaps and in runs shorter than 5 frames.
+    """
     sel = [idx[name] for name in JOINT_NAMES]
     pts = np.asarray(joints, dtype=np.float64)[:, sel]
-    ok = np.asarray(valid, dtype=bool) & np.all(np.isfinite(pts), axis=(1, 2))
-    out = np.full(pts.shape[0], np.nan)
-    for run in contiguous_runs(frames, ok, min_length=5):
-        vel = velocity(lowpass(pts[run], fs), fs)
+    dense_frames, dense, observed = densify(frames, valid, pts, fs)
+    out = np.full(dense_frames.size, np.nan)
+    finite = np.all(np.isfinite(dense), axis=(1, 2))
+    for run in contiguous_runs(dense_frames, finite, min_length=5):
+        vel = velocity(lowpass(dense[run], fs), fs)
         out[run] = np.linalg.norm(vel, axis=2).mean(axis=1)
-    return out
+    return out, observed
 
 
 def activity(joints: np.ndarray, frames: np.ndarray, valid: np.ndarray, fs: float,
              idx: JointIndex, active_speed_m_s: float = ACTIVE_SPEED_M_S) -> Activity:
     """Quantity of motion and time active of one person over a session."""
-    speed = body_speed(joints, frames, valid, fs, idx)
-    seen = np.isfinite(speed)
+    speed, observed = body_speed(joints, frames, valid, fs, idx)
+    seen = np.isfinite(speed) & observed
     n = int(seen.sum())
     if n == 0:
         return Activity(float("nan"), 0.0, float("nan"), 0.0)

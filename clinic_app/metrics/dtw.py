@@ -39,16 +39,16 @@ def dtw_distance(a: np.ndarray, b: np.ndarray, band: int | None = None) -> float
         diag_steps, up_steps = steps[i - 1, lo - 1: hi], steps[i - 1, lo: hi + 1]
         best = np.where(diag <= up, diag, up)
         best_steps = np.where(diag <= up, diag_steps, up_steps)
-        row = cost[i]
-        row_steps = steps[i]
-        for k in range(hi - lo + 1):  # the left neighbour is in this row: sequential
-            j = lo + k
-            left = row[j - 1]
-            if left < best[k]:
-                row[j] = local[k] + left
-                row_steps[j] = row_steps[j - 1] + 1
-            else:
-                row[j] = local[k] + best[k]
-                row_steps[j] = best_steps[k] + 1
+        # The left neighbour lies in this row: D[j] = c[j] + min(best[j], D[j-1]) unrolls to
+        # D[j] = C[j] + min_{k<=j} (best[k] - C[k-1]) with C the running sum of c, which
+        # numpy's minimum.accumulate computes without a Python loop.
+        csum = np.cumsum(local)
+        shifted = np.concatenate(([0.0], csum[:-1]))
+        vals = best - shifted
+        run_min = np.minimum.accumulate(vals)
+        k_at = np.arange(vals.size)
+        k_star = np.maximum.accumulate(np.where(vals == run_min, k_at, 0))
+        cost[i, lo: hi + 1] = csum + run_min
+        steps[i, lo: hi + 1] = best_steps[k_star] + (k_at - k_star + 1)
     total = cost[n, m]
     return float(total / steps[n, m]) if np.isfinite(total) else float("nan")

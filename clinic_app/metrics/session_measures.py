@@ -63,19 +63,27 @@ def merge_role(series: Sequence[SkeletonSeries], role: str) -> PersonTrack | Non
     conventions = {s.convention for s in mine}
     if len(conventions) > 1:
         raise ValueError(f"tracks of the {role} use different conventions: {sorted(conventions)}")
-    frames, joints, confs, score = [], [], [], []
-    for s in mine:
-        v = np.asarray(s.valid, dtype=bool)
-        c = np.asarray(s.confidences, dtype=np.float32)[v]
+    frames, score, owner, rows = [], [], [], []
+    for k, s in enumerate(mine):
+        v = np.flatnonzero(np.asarray(s.valid, dtype=bool))
         frames.append(np.asarray(s.frames, dtype=np.int64)[v])
-        joints.append(np.asarray(s.joints_3d, dtype=np.float32)[v])
-        confs.append(c)
-        score.append(np.full(int(v.sum()), float(np.nanmean(c)) if c.size else 0.0))
-    f, j, c, sc = (np.concatenate(x) for x in (frames, joints, confs, score))
+        conf = np.asarray(s.confidences)[v]
+        score.append(np.full(v.size, float(np.nanmean(conf)) if conf.size else 0.0))
+        owner.append(np.full(v.size, k))
+        rows.append(v)
+    f, sc, who, row = (np.concatenate(x) for x in (frames, score, owner, rows))
     order = np.lexsort((-sc, f))  # by frame, best track first
-    f, j, c = f[order], j[order], c[order]
+    f, who, row = f[order], who[order], row[order]
     keep = np.concatenate(([True], f[1:] != f[:-1]))
-    return PersonTrack(role, mine[0].convention, f[keep], j[keep], c[keep], float(mine[0].fps))
+    f, who, row = f[keep], who[keep], row[keep]
+    first = mine[0]
+    joints = np.empty((f.size, *first.joints_3d.shape[1:]), dtype=np.float32)
+    confs = np.empty((f.size, *first.confidences.shape[1:]), dtype=np.float32)
+    for k, s in enumerate(mine):
+        take = who == k
+        joints[take] = s.joints_3d[row[take]]
+        confs[take] = s.confidences[row[take]]
+    return PersonTrack(role, first.convention, f, joints, confs, float(first.fps))
 
 
 def person_values(track: PersonTrack, idx: JointIndex) -> dict[str, float]:

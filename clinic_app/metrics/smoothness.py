@@ -13,7 +13,7 @@ Both are dimensionless and both read "closer to zero is smoother" (they are nega
   duration.
 
 Over a session the wrist's path is cut into movements (speed above ONSET_SPEED_M_S for at least
-MIN_MOVEMENT_S, brief dips merged), each movement is scored, and the session's value is the
+MIN_MOVEMENT_S, brief dips merged; gaps up to signals.MAX_FILL_S bridged), each movement is scored, and the session's value is the
 median over movements.
 """
 
@@ -23,7 +23,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from clinic_app.metrics.signals import contiguous_runs, lowpass, true_segments, velocity
+from clinic_app.metrics.signals import (
+    contiguous_runs,
+    densify,
+    lowpass,
+    true_segments,
+    velocity,
+)
 
 ONSET_SPEED_M_S = 0.15
 MIN_MOVEMENT_S = 0.4
@@ -83,11 +89,11 @@ def path_smoothness(positions: np.ndarray, frames: np.ndarray, valid: np.ndarray
     """Smoothness of one point's path (n, 3) metres over a session, movement by movement."""
     sparcs: list[float] = []
     ldljs: list[float] = []
-    positions = np.asarray(positions, dtype=np.float64)
-    ok = np.asarray(valid, dtype=bool) & np.all(np.isfinite(positions), axis=1)
+    dense_frames, dense, _ = densify(frames, valid, positions, fs)
+    finite = np.all(np.isfinite(dense), axis=1)
     min_len = max(5, int(round(MIN_MOVEMENT_S * fs)))
-    for run in contiguous_runs(frames, ok, min_length=min_len):
-        vel = velocity(lowpass(positions[run], fs), fs)
+    for run in contiguous_runs(dense_frames, finite, min_length=min_len):
+        vel = velocity(lowpass(dense[run], fs), fs)
         speed = np.linalg.norm(vel, axis=1)
         for seg in true_segments(speed > ONSET_SPEED_M_S, int(round(MERGE_GAP_S * fs)), min_len):
             sparcs.append(sparc(speed[seg], fs))

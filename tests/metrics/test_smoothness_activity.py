@@ -9,7 +9,7 @@ from clinic_app.metrics.activity import activity
 from clinic_app.metrics.coverage import coverage
 from clinic_app.metrics.joints import joint_index
 from clinic_app.metrics.proximity import body_centre, distance_series, proximity
-from clinic_app.metrics.signals import contiguous_runs
+from clinic_app.metrics.signals import contiguous_runs, densify
 from clinic_app.metrics.smoothness import log_dimensionless_jerk, path_smoothness, sparc
 from tests.metrics.motions import min_jerk, standing
 
@@ -60,8 +60,13 @@ def test_session_smoothness_scores_each_movement_and_skips_gaps() -> None:
     assert sm.movements == 2
     assert -2.0 < sm.sparc < -1.2
     valid = np.ones(n, bool)
-    valid[50] = False  # a lost frame in the middle of the first reach splits it
-    assert path_smoothness(path, frames, valid, FS).movements >= 2
+    valid[50] = False  # one lost frame in the middle of the first reach is bridged
+    assert path_smoothness(path, frames, valid, FS).movements == 2
+    slow = np.concatenate([rest, _reach(90), rest + (_reach(90)[-1] - rest[0])])
+    valid = np.ones(slow.shape[0], bool)
+    assert path_smoothness(slow, np.arange(slow.shape[0]), valid, FS).movements == 1
+    valid[70:80] = False  # a long gap (1/3 s) in the middle cuts it into two movements
+    assert path_smoothness(slow, np.arange(slow.shape[0]), valid, FS).movements == 2
     nothing = path_smoothness(rest, np.arange(30), np.ones(30, bool), FS)
     assert nothing.movements == 0 and np.isnan(nothing.sparc)
 
@@ -112,3 +117,13 @@ def test_contiguous_runs_break_at_gaps_and_invalid_frames() -> None:
     valid = np.array([1, 1, 1, 1, 1, 0, 1, 1], bool)
     runs = contiguous_runs(frames, valid)
     assert [(r.start, r.stop) for r in runs] == [(0, 3), (3, 5), (6, 8)]
+
+
+def test_densify_bridges_short_gaps_only() -> None:
+    frames = np.array([0, 1, 3, 20, 21])
+    values = np.array([[0.0], [1.0], [3.0], [20.0], [21.0]])
+    dense_frames, dense, observed = densify(frames, np.ones(5, bool), values, fs=30.0)
+    assert dense_frames.tolist() == list(range(22))
+    assert dense[2, 0] == pytest.approx(2.0)  # one frame bridged
+    assert np.all(np.isnan(dense[4:20, 0]))  # 16 frames (0.53 s) are not
+    assert observed.sum() == 5 and not observed[2]
