@@ -38,14 +38,18 @@ def role_colour(role: str | None) -> QColor:
 
 
 def bones_for(convention: str, joint_count: int) -> tuple[tuple[int, int], ...]:
-    """The bones to draw; an unknown convention draws joints only (no invented bones)."""
-    bones = _BONES.get(convention)
+    """The bones to draw: the geometry core's convention first, this module's table second;
+    an unknown convention draws joints only (no invented bones)."""
+    bones: tuple[tuple[int, int], ...] | None = _CACHE.get(convention)
     if bones is None:
-        try:  # the geometry core may know more conventions
-            from clinic_app.geometry import conventions  # type: ignore[attr-defined]
+        try:
+            from clinic_app.geometry.conventions import get_convention
 
-            found = getattr(conventions, "BONES", {}).get(convention)
-            bones = tuple(tuple(b) for b in found) if found else ()
-        except ImportError:
-            bones = ()
+            bones = tuple(get_convention(convention).bones)
+        except Exception:  # noqa: BLE001 - geometry core absent or convention unknown there
+            bones = _BONES.get(convention, ())
+        _CACHE[convention] = bones
     return tuple((a, b) for a, b in bones if a < joint_count and b < joint_count)
+
+
+_CACHE: dict[str, tuple[tuple[int, int], ...]] = {}

@@ -183,3 +183,23 @@ def save_settings(settings: AppSettings, path: Path | None = None) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def suit_from_patch(bgr_patch, hue_margin: int = 12, sat_margin: int = 60,
+                    val_margin: int = 70) -> SuitColour:
+    """An HSV box around the suit pixels the therapist clicked (a small BGR patch, uint8).
+
+    The median of the patch is the suit's colour; the margins (OpenCV units) leave room for
+    shading and folds, as the authors' fixed range [90,140,0]-[150,255,174] does for their suit.
+    """
+    import cv2
+    import numpy as np
+
+    patch = np.asarray(bgr_patch, dtype=np.uint8).reshape(-1, 1, 3)
+    if patch.size == 0:
+        raise InvalidInput("Click on the suit itself to sample its colour.")
+    hsv = cv2.cvtColor(patch, cv2.COLOR_BGR2HSV).reshape(-1, 3).astype(int)
+    h, s, v = (int(x) for x in np.median(hsv, axis=0))
+    low = (max(0, h - hue_margin), max(0, s - sat_margin), max(0, v - val_margin))
+    high = (min(180, h + hue_margin), 255, min(255, v + val_margin))
+    return SuitColour(low, high)

@@ -1,0 +1,47 @@
+"""Starting the desktop application: Qt, the crash hooks, the database, the main window."""
+
+from __future__ import annotations
+
+import logging
+import sys
+from typing import Any
+
+from clinic_app.domain.errors import ClinicError
+
+log = logging.getLogger(__name__)
+
+
+def create_window(db: Any, **kwargs: Any):
+    from clinic_app.gui.main_window import MainWindow
+
+    return MainWindow(db, **kwargs)
+
+
+def run_app(db_url: str | None = None, argv: list[str] | None = None) -> int:
+    """Open the database (upgraded to head) and run the window until it is closed."""
+    from PySide6.QtWidgets import QApplication, QMessageBox
+
+    from clinic_app.gui.errors import describe, install_excepthooks
+    from clinic_app.services import settings as st
+
+    app = QApplication.instance() or QApplication(argv or sys.argv[:1])
+    app.setApplicationName("clinic_app")
+    app.setOrganizationName("clinic_app")
+    install_excepthooks(st.settings_dir() / "logs" / "clinic_app.log")
+    try:
+        settings = st.load_settings()
+        from clinic_app.persistence.database import open_database
+
+        db = open_database(db_url or settings.database_url or None)
+    except ClinicError as exc:
+        text, details = describe(exc)
+        box = QMessageBox(QMessageBox.Icon.Critical, "Clinic app", text)
+        if details:
+            box.setDetailedText(details)
+        box.exec()
+        return exc.exit_code
+    window = create_window(db, settings=settings)
+    window.show()
+    code = app.exec()
+    db.dispose()
+    return int(code)

@@ -1,0 +1,286 @@
+"""Calibration wizard logic: find people in a frame, collect (height, f) samples, fit, save.
+
+The estimator runs on a worker thread (loading the model takes a moment); the math is the
+calibration service's and the geometry core's.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from PySide6.QtCore import QObject, Signal
+from PySide6.QtWidgets import QFileDialog, QTableWidgetItem
+
+from clinic_app.domain.errors import ClinicError, InvalidInput
+from clinic_app.domain.focal import FocalModel
+from clinic_app.domain.skeleton import PersonFrame
+from clinic_app.gui.calibration_view import CalibrationView
+from clinic_app.gui.errors import show_error
+from clinic_app.gui.video_frames import VideoFrames
+from clinic_app.gui.video_view import Overlay2D
+from clinic_app.gui.worker import TaskHandle, run_task
+from clinic_app.services import calibration as cal
+
+log = logging.getLogger(__name__)
+
+
+class CalibrationController(QObject):
+    people_found = Signal(int)  # how many
+    fitted = Signal(object)  # FocalFit
+    saved = Signal(object)  # FocalModel
+
+    def __init__(self, view: CalibrationView, db: Any, estimator_factory: Any | None = None) -> None:
+        super().__init__(view)
+        self.view, self.db = view, db
+        self._estimator_factory = estimator_factory
+        self._estimator: Any | None = None
+        self.samples: list[cal.FocalSample] = []
+        self.people: list[PersonFrame] = []
+        self.fit: Any | None = None
+        self.video_path: str | None = None
+        self.recording_id: int | None = None
+        self.frame_index = 0
+        self.intrinsics: cal.IntrinsicsResult | None = None
+        self._detect: TaskHandle | None = None
+        v = view
+        v.detect_button.clicked.connect(lambda: self.detect(self._chosen_path(), v.frame.value()))
+        v.browse_video.clicked.connect(self._browse_video)
+        v.add_sample_button.clicked.connect(self._add_from_form)
+        v.remove_sample_button.clicked.connect(self._remove_selected)
+        v.patient.currentIndexChanged.connect(self._fill_height)
+        v.fit_button.clicked.connect(lambda: self.run_fit())
+        v.save_button.clicked.connect(lambda: self.save(v.model_name.text(), v.camera.currentText()))
+        v.add_images_button.clicked.connect(self._browse_images)
+        v.calibrate_button.clicked.connect(lambda: self.calibrate_from_images(
+            [v.board_images.item(i).text() for i in range(v.board_images.count())]))
+        v.save_intrinsics_button.clicked.connect(lambda: self.save_intrinsics())
+
+    # --- lists ------------------------------------------------------------------------------
+    def refresh(self) -> None:
+        from clinic_app.services import records
+
+        v = self.view
+        try:
+            recs = records.list_recordings(self.db)
+            people = records.list_patients(self.db)
+            cams = records.list_cameras(self.db)
+        except Exception as exc:  # noqa: BLE001
+            show_error(v, exc)
+            return
+        v.recording.clear()
+        for r in recs:
+            v.recording.addItem(f"{Path(r.file_path).name} (session {r.session_id})", (r.id, r.file_path))
+        v.patient.blockSignals(True)
+        v.patient.clear()
+        v.patient.addItem("(type the height)", None)
+        for p in people:
+            v.patient.addItem(p.code, p.code)
+        v.patient.blockSignals(False)
+        v.camera.clear()
+        v.camera.addItem("")
+        for c in cams:
+            v.camera.addItem(c.name)
+
+    def _chosen_path(self) -> str | None:
+        data = self.view.recording.currentData()
+        if data is None:
+            return self.video_path
+        self.recording_id = int(data[0])
+        return data[1]
+
+    def _browse_video(self) -> None:
+        path, _f = QFileDialog.getOpenFileName(self.view, "A video with people at known distances", "",
+                                               "Videos (*.mp4 *.avi *.mov *.mkv);;All files (*)")
+        if path:
+            self.view.recording.addItem(Path(path).name, (-1, path))
+            self.view.recording.setCurrentIndex(self.view.recording.count() - 1)
+
+    def _fill_height(self) -> None:
+        from clinic_app.services import records
+
+        code = self.view.patient.currentData()
+        if not code:
+            return
+        try:
+            heights = records.list_heights(self.db, code)
+        except Exception:  # noqa: BLE001
+            return
+        if heights:
+            self.view.height_m.setValue(max(heights, key=lambda h: h.measured_on).height_m)
+
+    # --- detection --------------------------------------------------------------------------
+    def detect(self, video_path: str | None, frame_index: int) -> TaskHandle | None:
+        """Find the people in one frame on a worker thread; `people_found` when done."""
+        if not video_path:
+            show_error(self.view, InvalidInput("Choose a recording first."))
+            return None
+        self.video_path, self.frame_index = video_path, int(frame_index)
+        self.view.sample_status.setText("Finding people\u2026")
+        self.view.detect_button.setEnabled(False)
+
+        def work(task):
+            if self._estimator is None:
+                factory = self._estimator_factory
+                if factory is None:
+                    from clinic_app.pose.factory import create_estimator as factory
+                self._estimator = factory()
+            return cal.detect_people(video_path, frame_index, self._estimator)
+
+        self._detect = run_task(work, on_success=self._on_people, on_failure=self._on_detect_failed,
+                                name="calibration-detect")
+        return self._detect
+
+    def _on_people(self, result: tuple[np.ndarray, list[PersonFrame]]) -> None:
+        _frame, people = result
+        self.view.detect_button.setEnabled(True)
+        self.people = people
+        v = self.view
+        v.person.clear()
+        for i, p in enumerate(people):
+            x0, y0, x1, y1 = (float(a) for a in p.box_xyxy)
+            v.person.addItem(f"person {i + 1}: box {x1 - x0:.0f}\u00d7{y1 - y0:.0f} px", i)
+        try:
+            frames = VideoFrames(self.video_path)
+            image = frames.frame(self.frame_index)
+            frames.close()
+        except ClinicError:
+            image = None
+        v.picture.set_frame(image, [Overlay2D(i, "unknown", p.convention, p.keypoints_2d, np.asarray(p.box_xyxy))
+                                    for i, p in enumerate(people)])
+        v.sample_status.setText(f"{len(people)} people found in frame {self.frame_index}." if people
+                                else "No one was found in this frame; try another frame.")
+        self.people_found.emit(len(people))
+
+    def _on_detect_failed(self, exc: BaseException) -> None:
+        self.view.detect_button.setEnabled(True)
+        self.view.sample_status.setText("")
+        show_error(self.view, exc)
+
+    # --- samples ----------------------------------------------------------------------------
+    def add_sample(self, person_index: int, height_m: float, depth_m: float, label: str = "") -> cal.FocalSample:
+        if not 0 <= person_index < len(self.people):
+            raise InvalidInput("Find the people in a frame first, then choose one of them.")
+        sample = cal.sample_from_person(self.people[person_index], height_m, depth_m, label=label,
+                                        frame_index=self.frame_index, recording_id=self.recording_id)
+        self.add_samples([sample])
+        return sample
+
+    def add_samples(self, samples: list[cal.FocalSample]) -> None:
+        self.samples.extend(samples)
+        self._show_samples()
+
+    def _add_from_form(self) -> None:
+        v = self.view
+        label = v.patient.currentData() or f"{v.height_m.value():.2f} m"
+        try:
+            s = self.add_sample(v.person.currentIndex(), v.height_m.value(), v.depth_m.value(), label)
+        except ClinicError as exc:
+            v.sample_status.setText(exc.user_message)
+            return
+        v.sample_status.setText(f"Sample added: f = {s.focal_px:.1f} px for {s.height_m:.2f} m at {s.depth_m:.2f} m.")
+
+    def _remove_selected(self) -> None:
+        row = self.view.samples.currentRow()
+        if 0 <= row < len(self.samples):
+            del self.samples[row]
+            self._show_samples()
+
+    def _show_samples(self) -> None:
+        t = self.view.samples
+        t.setRowCount(len(self.samples))
+        for row, s in enumerate(self.samples):
+            for col, text in enumerate((s.label, f"{s.height_m:.3f}", f"{s.depth_m:.2f}",
+                                        f"{s.focal_px:.1f}", str(s.frame_index))):
+                t.setItem(row, col, QTableWidgetItem(text))
+
+    # --- fit and save -----------------------------------------------------------------------
+    def run_fit(self) -> Any | None:
+        v = self.view
+        try:
+            fit = cal.fit_samples(self.samples, loss=v.loss.currentData())
+        except ClinicError as exc:
+            v.fit_result.setText(exc.user_message)
+            v.save_button.setEnabled(False)
+            return None
+        self.fit = fit
+        v.fit_result.setText(
+            f"f(height) = {fit.slope:.2f} \u00d7 height + {fit.intercept:.2f} px   \u00b7   "
+            f"R\u00b2 = {fit.r2:.4f}   \u00b7   {fit.n_inliers} of {fit.n_samples} samples are inliers"
+            f"   (paper: 164.47 \u00d7 height + 135.23, R\u00b2 0.9959)")
+        v.residuals.set_data(np.array([s.height_m for s in self.samples]), fit.residuals, fit.inliers)
+        v.save_button.setEnabled(True)
+        self.fitted.emit(fit)
+        return fit
+
+    def save(self, name: str, camera_name: str | None = None) -> FocalModel | None:
+        from clinic_app.services import records
+
+        if self.fit is None:
+            show_error(self.view, InvalidInput("Fit the focal model before saving it."))
+            return None
+        try:
+            camera_id = None
+            if camera_name and camera_name.strip():
+                camera_id = records.get_camera(self.db, camera_name.strip()).id
+            model = cal.save_fit(self.db, self.fit, name, camera_id=camera_id, activate=True)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return None
+        self.view.fit_result.setText(self.view.fit_result.text() + f"\nSaved as \u201c{model.name}\u201d and active.")
+        self.saved.emit(model)
+        return model
+
+    # --- intrinsics -------------------------------------------------------------------------
+    def _browse_images(self) -> None:
+        paths, _f = QFileDialog.getOpenFileNames(self.view, "Checkerboard photos", "",
+                                                 "Images (*.png *.jpg *.jpeg *.bmp *.tif)")
+        for p in paths:
+            self.view.board_images.addItem(p)
+
+    def calibrate_from_images(self, images: list[Any]) -> cal.IntrinsicsResult | None:
+        v = self.view
+        try:
+            res = cal.checkerboard_intrinsics(images, (v.board_cols.value(), v.board_rows.value()),
+                                              v.square_mm.value() / 1000.0)
+        except ClinicError as exc:
+            v.intrinsics_status.setText(exc.user_message)
+            return None
+        self.intrinsics = res
+        k = res.intrinsics
+        for sb, val in ((v.fx, k.fx), (v.fy, k.fy), (v.cx, k.cx), (v.cy, k.cy)):
+            sb.setValue(val)
+        v.img_w.setValue(k.width)
+        v.img_h.setValue(k.height)
+        v.intrinsics_status.setText(f"Calibrated from {res.images_used} photos; reprojection error "
+                                    f"{res.rms_px:.2f} px.")
+        return res
+
+    def save_intrinsics(self) -> Any | None:
+        from clinic_app.services import records
+
+        v = self.view
+        try:
+            k = cal.intrinsics_by_hand(v.fx.value(), v.fy.value(), v.cx.value(), v.cy.value(),
+                                       v.img_w.value(), v.img_h.value())
+            dist = self.intrinsics.distortion if self.intrinsics else None
+            cam = records.add_camera(self.db, v.cam_name.text(), width=k.width, height=k.height,
+                                     intrinsics=k, distortion=dist)
+        except ClinicError as exc:
+            v.intrinsics_status.setText(exc.user_message)
+            return None
+        except Exception as exc:  # noqa: BLE001
+            show_error(v, exc)
+            return None
+        v.intrinsics_status.setText(f"Camera \u201c{cam.name}\u201d saved with its intrinsics.")
+        return cam
+
+    def close(self) -> None:
+        if self._estimator is not None:
+            try:
+                self._estimator.close()
+            except Exception:  # noqa: BLE001
+                log.debug("estimator close failed", exc_info=True)
+            self._estimator = None

@@ -1,0 +1,201 @@
+"""The main window: pages (patients, sessions, processing, review, calibration), menus and
+shortcuts, and the wiring between controllers. Window geometry is kept in QSettings."""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+from PySide6.QtCore import QByteArray, QSettings, Qt
+from PySide6.QtGui import QAction, QCloseEvent, QKeySequence, QShortcut
+from PySide6.QtWidgets import QMainWindow, QMessageBox, QTabWidget
+
+from clinic_app.domain.sessions import SessionRecording
+from clinic_app.gui.calibration_controller import CalibrationController
+from clinic_app.gui.calibration_view import CalibrationView
+from clinic_app.gui.errors import show_error
+from clinic_app.gui.patients_controller import PatientsController
+from clinic_app.gui.patients_view import PatientsView
+from clinic_app.gui.processing_controller import ProcessingController
+from clinic_app.gui.processing_view import ProcessingView
+from clinic_app.gui.review_controller import ReviewController
+from clinic_app.gui.review_view import ReviewView
+from clinic_app.gui.sessions_controller import SessionsController
+from clinic_app.gui.sessions_view import SessionsView
+from clinic_app.services import settings as st
+
+log = logging.getLogger(__name__)
+
+SHORTCUTS = (
+    ("Ctrl+1 \u2026 Ctrl+5", "Patients, Sessions, Processing, Review, Calibration"),
+    ("Ctrl+N", "New patient"), ("Ctrl+F", "Search patients"), ("Ctrl+I", "Import a recording"),
+    ("Ctrl+P", "Process the selected recording"), ("Ctrl+R", "Review the selected recording"),
+    ("Ctrl+E", "Export the child's report"), ("Space", "Play / pause (Review)"),
+    ("Left / Right", "Previous / next frame (Review)"), ("Esc", "Cancel processing"),
+    ("Ctrl+,", "Settings"), ("F1", "This list"),
+)
+
+
+def window_settings() -> QSettings:
+    """QSettings in the app's own folder (tests' CLINIC_APP_HOME), never the system registry."""
+    return QSettings(str(st.settings_dir() / "window.ini"), QSettings.Format.IniFormat)
+
+
+class MainWindow(QMainWindow):
+    PAGES = ("patients", "sessions", "processing", "review", "calibration")
+
+    def __init__(self, db: Any, settings: st.AppSettings | None = None,
+                 estimator_factory: Any | None = None) -> None:
+        super().__init__()
+        self.db = db
+        self.settings = settings or st.load_settings()
+        self.setWindowTitle("Clinic app \u2014 motion assessment")
+        self.tabs = QTabWidget()
+        self.setCentralWidget(self.tabs)
+
+        self.patients_view = PatientsView()
+        self.sessions_view = SessionsView()
+        self.processing_view = ProcessingView()
+        self.review_view = ReviewView()
+        self.calibration_view = CalibrationView()
+        for view, title, tip in (
+            (self.patients_view, "Patients", "Children and therapists, heights, notes"),
+            (self.sessions_view, "Sessions", "A child's sessions and their recordings"),
+            (self.processing_view, "Processing", "Recordings being reconstructed in 3D"),
+            (self.review_view, "Review", "Video with skeletons, and the 3D view"),
+            (self.calibration_view, "Calibration", "Fit the focal model; camera intrinsics"),
+        ):
+            i = self.tabs.addTab(view, title)
+            self.tabs.setTabToolTip(i, tip)
+
+        self.patients = PatientsController(self.patients_view, db)
+        self.sessions = SessionsController(self.sessions_view, db)
+        self.processing = ProcessingController(self.processing_view, db, options=self.processing_options)
+        self.review = ReviewController(self.review_view, db)
+        self.calibration = CalibrationController(self.calibration_view, db, estimator_factory)
+
+        self.patients.patients_changed.connect(self.sessions.refresh)
+        self.patients.patient_selected.connect(
+            lambda p: self.sessions.select_child(p.code) if p is not None and p.role == "child" else None)
+        self.sessions.process_requested.connect(self._process)
+        self.sessions.review_requested.connect(self.open_review)
+        self.sessions.recording_imported.connect(lambda _r: self.calibration.refresh())
+        self.processing.run_finished.connect(lambda _rid, _run: self.sessions.load_sessions())
+        self.tabs.currentChanged.connect(self._page_changed)
+
+        self._build_menus()
+        self._build_shortcuts()
+        self.statusBar().showMessage(f"Database: {getattr(db, 'url', db)}")
+        self._restore_geometry()
+        self.refresh_all()
+
+    # --- wiring -----------------------------------------------------------------------------
+    def processing_options(self) -> dict[str, Any]:
+        s = self.settings
+        opts: dict[str, Any] = {"placement": s.default_placement}
+        if s.max_long_side_px:
+            opts["max_long_side"] = s.max_long_side_px
+        return opts
+
+    def refresh_all(self) -> None:
+        self.patients.refresh()
+        self.sessions.refresh()
+        self.calibration.refresh()
+
+    def show_page(self, name: str) -> None:
+        self.tabs.setCurrentIndex(self.PAGES.index(name))
+
+    def _page_changed(self, index: int) -> None:
+        if self.PAGES[index] != "review":
+            self.review.stop()
+
+    def _process(self, recording_id: int) -> None:
+        if self.processing.enqueue(recording_id):
+            self.show_page("processing")
+
+    def open_review(self, recording: SessionRecording) -> None:
+        try:
+            self.review.open_recording(recording)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self, exc)
+            return
+        self.show_page("review")
+
+    # --- menus and shortcuts ----------------------------------------------------------------
+    def _build_menus(self) -> None:
+        file_menu = self.menuBar().addMenu("&File")
+        self.settings_action = QAction("Settings\u2026", self, shortcut=QKeySequence("Ctrl+,"))
+        self.settings_action.triggered.connect(self.open_settings)
+        file_menu.addAction(self.settings_action)
+        file_menu.addSeparator()
+        quit_action = QAction("Quit", self, shortcut=QKeySequence.StandardKey.Quit)
+        quit_action.triggered.connect(self.close)
+        file_menu.addAction(quit_action)
+        help_menu = self.menuBar().addMenu("&Help")
+        self.help_action = QAction("Keyboard shortcuts", self, shortcut=QKeySequence("F1"))
+        self.help_action.triggered.connect(self.show_shortcuts)
+        help_menu.addAction(self.help_action)
+
+    def _build_shortcuts(self) -> None:
+        def add(keys: str, fn) -> None:
+            sc = QShortcut(QKeySequence(keys), self)
+            sc.setContext(Qt.ShortcutContext.WindowShortcut)
+            sc.activated.connect(fn)
+
+        for i, name in enumerate(self.PAGES):
+            add(f"Ctrl+{i + 1}", lambda n=name: self.show_page(n))
+        add("Ctrl+N", lambda: (self.show_page("patients"), self.patients.open_new_patient_dialog()))
+        add("Ctrl+F", lambda: (self.show_page("patients"), self.patients_view.search.setFocus()))
+        add("Ctrl+I", lambda: (self.show_page("sessions"), self.sessions.choose_file_to_import()))
+        add("Ctrl+P", self.sessions_view.process_button.click)
+        add("Ctrl+R", self.sessions_view.review_button.click)
+        add("Ctrl+E", self.patients_view.report_button.click)
+        add("Esc", self.processing.queue.cancel_current)
+        for keys, fn in (("Space", self.review.toggle_play), ("Left", lambda: self.review.step(-1)),
+                         ("Right", lambda: self.review.step(1))):
+            sc = QShortcut(QKeySequence(keys), self.review_view)
+            sc.setContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+            sc.activated.connect(fn)
+
+    def show_shortcuts(self) -> None:
+        text = "\n".join(f"{k}\t{what}" for k, what in SHORTCUTS)
+        box = QMessageBox(QMessageBox.Icon.Information, "Keyboard shortcuts", text, parent=self)
+        box.open()
+
+    def open_settings(self):
+        from clinic_app.gui.settings_controller import SettingsController
+        from clinic_app.gui.settings_view import SettingsView
+
+        view = SettingsView(self)
+        ctl = SettingsController(view, self.settings, self.db)
+        ctl.saved.connect(self._settings_saved)
+        self._settings_dialog = (view, ctl)
+        view.open()
+        return ctl
+
+    def _settings_saved(self, new: st.AppSettings) -> None:
+        self.settings = new
+        self.statusBar().showMessage("Settings saved.", 4000)
+
+    # --- geometry and closing ---------------------------------------------------------------
+    def _restore_geometry(self) -> None:
+        geo = window_settings().value("main/geometry")
+        if isinstance(geo, QByteArray) and not geo.isEmpty():
+            self.restoreGeometry(geo)
+        else:
+            self.resize(1280, 820)
+
+    def save_geometry(self) -> None:
+        s = window_settings()
+        s.setValue("main/geometry", self.saveGeometry())
+        s.sync()
+
+    def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802
+        """Stop processing cleanly: what is finished is committed, the run resumes next time."""
+        self.save_geometry()
+        self.review.close()
+        self.calibration.close()
+        if self.processing.queue.is_busy():
+            self.processing.queue.cancel_all()
+            self.processing.queue.wait(60_000)
+        event.accept()

@@ -1,0 +1,335 @@
+"""Patients page logic: list and search, register, heights, notes, archive, report export.
+
+Everything goes through clinic_app.services.records (imported inside the methods, so the GUI
+starts even where a service is missing); a refused input shows the service's sentence and
+stores nothing.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import logging
+from collections.abc import Callable
+from typing import Any
+
+from PySide6.QtCore import QObject, Qt, Signal
+from PySide6.QtWidgets import QFileDialog, QListWidgetItem, QMessageBox, QTableWidgetItem
+
+from clinic_app.domain.errors import ClinicError, ReportError
+from clinic_app.domain.patients import HeightRecord, Patient
+from clinic_app.gui.errors import show_error
+from clinic_app.gui.patients_view import HeightDialog, PatientDialog, PatientsView
+
+log = logging.getLogger(__name__)
+
+REPORT_NOT_AVAILABLE = (
+    "Report export is not available yet in this version of clinic_app; the child's data is "
+    "kept and can be exported once it is."
+)
+
+
+def age_text(birth_year_month: str | None, on: dt.date) -> str:
+    """'6 y 3 m' on the day, from a 'YYYY-MM' birth month (pseudonymous: no day of birth).
+
+    The birthday is taken as the 15th of the month, so completed months are right to within
+    half a month either way.
+    """
+    if not birth_year_month:
+        return "age unknown"
+    try:
+        year, month = (int(x) for x in birth_year_month.split("-")[:2])
+    except ValueError:
+        return "age unknown"
+    months = (on.year - year) * 12 + (on.month - month) - (1 if on.day < 15 else 0)
+    if months < 0:
+        return "before birth?"
+    return f"{months // 12} y {months % 12} m"
+
+
+class PatientsController(QObject):
+    patient_selected = Signal(object)  # Patient | None
+    patients_changed = Signal()
+
+    def __init__(self, view: PatientsView, db: Any) -> None:
+        super().__init__(view)
+        self.view, self.db = view, db
+        self.current: Patient | None = None
+        self._heights: list[HeightRecord] = []
+        self.dialog: PatientDialog | HeightDialog | None = None
+        v = view
+        v.search.textChanged.connect(lambda _t: self.refresh())
+        v.role_filter.currentIndexChanged.connect(lambda _i: self.refresh())
+        v.show_archived.toggled.connect(lambda _b: self.refresh())
+        v.list.currentItemChanged.connect(self._on_item)
+        v.new_button.clicked.connect(self.open_new_patient_dialog)
+        v.add_height_button.clicked.connect(self.open_add_height_dialog)
+        v.correct_height_button.clicked.connect(self.open_correct_height_dialog)
+        v.delete_height_button.clicked.connect(lambda: self.delete_selected_height())
+        v.save_notes_button.clicked.connect(lambda: self.save_notes(v.notes.toPlainText()))
+        v.archive_button.clicked.connect(lambda: self.archive(not (self.current and self.current.archived)))
+        v.report_button.clicked.connect(lambda: self.export_report())
+        self._show_patient(None)
+
+    # --- list -------------------------------------------------------------------------------
+    def refresh(self) -> None:
+        from clinic_app.services import records
+
+        v = self.view
+        keep = self.current.code if self.current else None
+        try:
+            patients = records.list_patients(
+                self.db, role=v.role_filter.currentData(), search=v.search.text().strip() or None,
+                include_archived=v.show_archived.isChecked())
+        except Exception as exc:  # noqa: BLE001
+            show_error(v, exc)
+            return
+        v.list.blockSignals(True)
+        v.list.clear()
+        for p in patients:
+            label = f"{p.code}  \u00b7  {'child' if p.role == 'child' else 'therapist'}"
+            item = QListWidgetItem(label + ("  (archived)" if p.archived else ""))
+            item.setData(Qt.ItemDataRole.UserRole, p.code)
+            v.list.addItem(item)
+            if p.code == keep:
+                v.list.setCurrentItem(item)
+        v.list.blockSignals(False)
+        if keep and not any(p.code == keep for p in patients):
+            self._show_patient(None)
+
+    def codes(self) -> list[str]:
+        v = self.view
+        return [v.list.item(i).data(Qt.ItemDataRole.UserRole) for i in range(v.list.count())]
+
+    def _on_item(self, item: QListWidgetItem | None, _prev: object = None) -> None:
+        if item is not None:
+            self.select(item.data(Qt.ItemDataRole.UserRole))
+
+    def select(self, code: str) -> None:
+        from clinic_app.services import records
+
+        try:
+            self._show_patient(records.get_patient(self.db, code))
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+
+    # --- detail -----------------------------------------------------------------------------
+    def _show_patient(self, patient: Patient | None) -> None:
+        v = self.view
+        self.current = patient
+        for w in (v.notes, v.save_notes_button, v.archive_button, v.add_height_button,
+                  v.correct_height_button, v.delete_height_button, v.report_button):
+            w.setEnabled(patient is not None)
+        if patient is None:
+            v.header.setText("Select a patient")
+            v.facts.setText("")
+            v.notes.setPlainText("")
+            v.heights.setRowCount(0)
+            v.chart.set_points([])
+            v.sessions.clear()
+            self.patient_selected.emit(None)
+            return
+        v.header.setText(f"{patient.code} ({'child' if patient.role == 'child' else 'therapist'})"
+                         + ("  \u2014 archived" if patient.archived else ""))
+        facts = [f"born {patient.birth_year_month}" if patient.birth_year_month else "birth month not given"]
+        if patient.sex:
+            facts.append(str(patient.sex))
+        v.facts.setText(", ".join(facts))
+        v.notes.setPlainText(patient.notes)
+        v.archive_button.setText("Restore" if patient.archived else "Archive")
+        v.report_button.setEnabled(patient.role == "child")
+        self._load_heights()
+        self._load_sessions()
+        self.patient_selected.emit(patient)
+
+    def _load_heights(self) -> None:
+        from clinic_app.services import records
+
+        v = self.view
+        self._heights = list(records.list_heights(self.db, self.current.code)) if self.current else []
+        v.heights.setRowCount(len(self._heights))
+        for row, h in enumerate(self._heights):
+            for col, text in enumerate((h.measured_on.isoformat(), f"{h.height_m:.3f}", str(h.source))):
+                v.heights.setItem(row, col, QTableWidgetItem(text))
+        v.chart.set_points([(h.measured_on, h.height_m) for h in self._heights])
+
+    def _load_sessions(self) -> None:
+        from clinic_app.services import records
+
+        v = self.view
+        v.sessions.clear()
+        if self.current is None or self.current.role != "child":
+            return
+        for s in records.list_sessions(self.db, child_code=self.current.code):
+            v.sessions.addItem(f"{s.session_date.isoformat()}  \u00b7  "
+                               f"{age_text(self.current.birth_year_month, s.session_date)}  \u00b7  "
+                               f"{s.activity or 'no activity noted'}")
+
+    def heights(self) -> list[HeightRecord]:
+        return list(self._heights)
+
+    # --- commands ---------------------------------------------------------------------------
+    def create_patient(self, code: str, role: str, birth_year_month: str | None = None,
+                       sex: str | None = None, notes: str = "") -> Patient:
+        """Register; raises the service's error (the dialog shows it)."""
+        from clinic_app.domain.patients import Role, Sex
+        from clinic_app.services import records
+
+        patient = records.register_patient(
+            self.db, code.strip(), Role(role), birth_year_month=birth_year_month or None,
+            sex=Sex(sex) if sex else None, notes=notes)
+        self.patients_changed.emit()
+        self.refresh()
+        self.select(patient.code)
+        return patient
+
+    def open_new_patient_dialog(self) -> PatientDialog:
+        d = PatientDialog(self.view)
+        d.buttons.accepted.connect(lambda: self._accept_patient(d))
+        self.dialog = d
+        d.open()
+        return d
+
+    def _accept_patient(self, d: PatientDialog) -> None:
+        try:
+            self.create_patient(d.code.text(), d.role.currentData(), d.birth.text().strip(),
+                                d.sex.currentData(), d.notes.toPlainText())
+        except ClinicError as exc:
+            d.error.setText(exc.user_message)
+            return
+        except Exception as exc:  # noqa: BLE001
+            show_error(d, exc)
+            return
+        d.accept()
+
+    def add_height(self, measured_on: dt.date, height_m: float, source: str = "measured") -> HeightRecord:
+        from clinic_app.domain.patients import HeightSource
+        from clinic_app.services import records
+
+        rec = records.add_height(self.db, self.current.code, measured_on, float(height_m),
+                                 source=HeightSource(source))
+        self._load_heights()
+        return rec
+
+    def open_add_height_dialog(self) -> HeightDialog | None:
+        if self.current is None:
+            return None
+        d = HeightDialog(self.view)
+        d.buttons.accepted.connect(lambda: self._accept_height(d, None))
+        self.dialog = d
+        d.open()
+        return d
+
+    def open_correct_height_dialog(self) -> HeightDialog | None:
+        rec = self._selected_height()
+        if rec is None:
+            return None
+        d = HeightDialog(self.view, "Correct height")
+        d.date.setDate(rec.measured_on)
+        d.height_m.setValue(rec.height_m)
+        d.source.setEnabled(False)
+        d.buttons.accepted.connect(lambda: self._accept_height(d, rec.id))
+        self.dialog = d
+        d.open()
+        return d
+
+    def _accept_height(self, d: HeightDialog, height_id: int | None) -> None:
+        try:
+            if height_id is None:
+                self.add_height(d.measured_on(), d.height_m.value(), d.source.currentData())
+            else:
+                self.correct_height(height_id, height_m=d.height_m.value(), measured_on=d.measured_on())
+        except ClinicError as exc:
+            d.error.setText(exc.user_message)
+            return
+        except Exception as exc:  # noqa: BLE001
+            show_error(d, exc)
+            return
+        d.accept()
+
+    def correct_height(self, height_id: int, *, height_m: float | None = None,
+                       measured_on: dt.date | None = None) -> HeightRecord:
+        from clinic_app.services import records
+
+        rec = records.correct_height(self.db, height_id, height_m=height_m, measured_on=measured_on)
+        self._load_heights()
+        return rec
+
+    def _selected_height(self) -> HeightRecord | None:
+        row = self.view.heights.currentRow()
+        return self._heights[row] if 0 <= row < len(self._heights) else None
+
+    def _confirm(self, text: str) -> bool:
+        answer = QMessageBox.question(self.view, "Please confirm", text)
+        return answer == QMessageBox.StandardButton.Yes
+
+    def delete_selected_height(self, confirm: Callable[[str], bool] | None = None) -> bool:
+        """Delete the selected height after the user confirms; returns whether it was deleted."""
+        from clinic_app.services import records
+
+        rec = self._selected_height()
+        if rec is None:
+            return False
+        ask = confirm or self._confirm
+        if not ask(f"Delete the height {rec.height_m:.3f} m of {rec.measured_on.isoformat()}? "
+                   "Sessions processed with it keep their results."):
+            return False
+        try:
+            records.delete_height(self.db, rec.id)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return False
+        self._load_heights()
+        return True
+
+    def save_notes(self, text: str) -> None:
+        from clinic_app.services import records
+
+        if self.current is None:
+            return
+        try:
+            self.current = records.update_patient(self.db, self.current.code, notes=text)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+
+    def archive(self, archived: bool = True) -> None:
+        from clinic_app.services import records
+
+        if self.current is None:
+            return
+        try:
+            records.archive_patient(self.db, self.current.code, archived=archived)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return
+        self.patients_changed.emit()
+        code = self.current.code
+        self.refresh()
+        if code in self.codes():
+            self.select(code)
+        else:
+            self._show_patient(None)
+
+    def export_report(self, path: str | None = None) -> str | None:
+        """The child's PDF via the report service; says plainly when that is not available."""
+        if self.current is None:
+            return None
+        try:
+            from clinic_app.services import reports  # noqa: F401
+        except ImportError:
+            show_error(self.view, ReportError(REPORT_NOT_AVAILABLE))
+            return None
+        build = getattr(reports, "build_report", None) or getattr(reports, "export_report", None)
+        if build is None:
+            show_error(self.view, ReportError(REPORT_NOT_AVAILABLE))
+            return None
+        if path is None:
+            path, _f = QFileDialog.getSaveFileName(self.view, "Export report",
+                                                   f"{self.current.code}_report.pdf", "PDF (*.pdf)")
+            if not path:
+                return None
+        try:
+            build(self.db, self.current.code, path)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return None
+        return path

@@ -1,0 +1,167 @@
+"""Processing page logic: the queue, its progress, cancel, and resume after an interruption.
+
+The processing service resumes a cancelled or killed run by itself when called again, so
+"resume" is simply queueing the recording once more.
+"""
+
+from __future__ import annotations
+
+import inspect
+import logging
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from PySide6.QtCore import QObject, Qt, Signal
+from PySide6.QtWidgets import QListWidgetItem
+
+from clinic_app.domain.errors import ClinicError
+from clinic_app.domain.processing import RunStatus
+from clinic_app.domain.task import TaskContext
+from clinic_app.gui.errors import show_error
+from clinic_app.gui.processing_queue import JobProgress, ProcessingQueue
+from clinic_app.gui.processing_view import ProcessingView
+
+log = logging.getLogger(__name__)
+
+NOT_AVAILABLE = ("Processing is not available yet in this version of clinic_app; the recording "
+                 "is stored and can be processed once it is.")
+
+
+class ProcessingUnavailable(ClinicError):
+    """The processing service is not part of this build."""
+
+
+def _service_process() -> Callable[..., Any]:
+    try:
+        from clinic_app.services.processing import process_recording
+    except ImportError as exc:
+        raise ProcessingUnavailable(NOT_AVAILABLE, details=str(exc)) from exc
+    return process_recording
+
+
+class ProcessingController(QObject):
+    run_finished = Signal(int, object)  # recording id, ProcessingRun
+
+    def __init__(self, view: ProcessingView, db: Any, *,
+                 options: Callable[[], dict[str, Any]] | None = None) -> None:
+        super().__init__(view)
+        self.view, self.db = view, db
+        self._options = options or (lambda: {})
+        self._names: dict[int, str] = {}
+        self.queue = ProcessingQueue(self._process, self._frame_count, self)
+        q = self.queue
+        q.job_started.connect(self._on_started)
+        q.job_progress.connect(self._on_progress)
+        q.job_succeeded.connect(self._on_succeeded)
+        q.job_failed.connect(self._on_failed)
+        q.job_cancelled.connect(self._on_cancelled)
+        q.queue_changed.connect(self._show_queue)
+        view.cancel_button.clicked.connect(q.cancel_current)
+        view.resume_button.clicked.connect(lambda: self.resume_interrupted())
+        view.remove_button.clicked.connect(self._remove_selected)
+        self.last_progress: JobProgress | None = None
+
+    # --- the job ----------------------------------------------------------------------------
+    def _process(self, recording_id: int, task: TaskContext) -> Any:
+        """Runs on the worker thread: the service with the options it accepts."""
+        process = _service_process()
+        accepted = inspect.signature(process).parameters
+        kwargs = {k: v for k, v in self._options().items() if k in accepted and v is not None}
+        return process(self.db, recording_id, task=task, **kwargs)
+
+    def _frame_count(self, recording_id: int) -> int:
+        from clinic_app.services import records
+
+        rec = records.get_recording(self.db, recording_id)
+        self._names[recording_id] = Path(rec.file_path).name
+        limit = self._options().get("max_frames")
+        return min(rec.frame_count, int(limit)) if limit else rec.frame_count
+
+    # --- commands ---------------------------------------------------------------------------
+    def enqueue(self, recording_id: int) -> bool:
+        try:
+            _service_process()
+        except ProcessingUnavailable as exc:
+            show_error(self.view, exc)
+            return False
+        return self.queue.enqueue(recording_id)
+
+    def interrupted_recordings(self) -> list[int]:
+        """Recordings whose latest run was cancelled, failed half-way or left running by a crash."""
+        from clinic_app.persistence.repositories import RunRepository
+        from clinic_app.services import records
+
+        repo = RunRepository(self.db)
+        out = []
+        for rec in records.list_recordings(self.db):
+            runs = repo.runs_for_recording(rec.id)
+            if not runs:
+                continue
+            latest = max(runs, key=lambda r: r.id or 0)
+            busy = rec.id == self.queue.current() or rec.id in self.queue.pending()
+            if latest.status in (RunStatus.CANCELLED, RunStatus.RUNNING, RunStatus.PENDING) and not busy:
+                out.append(rec.id)
+        return out
+
+    def resume_interrupted(self) -> list[int]:
+        try:
+            ids = self.interrupted_recordings()
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return []
+        if not ids:
+            self.view.current.setText("No interrupted processing to resume.")
+        for rid in ids:
+            self.enqueue(rid)
+        return ids
+
+    def _remove_selected(self) -> None:
+        item = self.view.queue.currentItem()
+        if item is not None:
+            self.queue.remove(int(item.data(Qt.ItemDataRole.UserRole)))
+
+    # --- signals -> widgets (main thread) ---------------------------------------------------
+    def _name(self, rid: int) -> str:
+        return self._names.get(rid, f"recording {rid}")
+
+    def _show_queue(self) -> None:
+        v = self.view
+        v.queue.clear()
+        for rid in self.queue.pending():
+            item = QListWidgetItem(self._name(rid))
+            item.setData(Qt.ItemDataRole.UserRole, rid)
+            v.queue.addItem(item)
+        v.cancel_button.setEnabled(self.queue.is_busy())
+
+    def _on_started(self, rid: int) -> None:
+        v = self.view
+        v.current.setText(f"Processing {self._name(rid)}\u2026")
+        v.progress.setValue(0)
+        v.detail.setText("starting the model\u2026")
+        v.cancel_button.setEnabled(True)
+
+    def _on_progress(self, p: JobProgress) -> None:
+        self.last_progress = p
+        self.view.progress.setValue(int(p.fraction * 1000))
+        self.view.progress.setFormat(f"{p.fraction * 100:.0f} %")
+        self.view.detail.setText(p.describe() + (f"  \u00b7  {p.message}" if p.message else ""))
+
+    def _finish(self, rid: int, text: str) -> None:
+        self.view.history.insertItem(0, f"{self._name(rid)}: {text}")
+        self.view.current.setText("Nothing is being processed." if not self.queue.pending()
+                                  else "Starting the next recording\u2026")
+        self.view.cancel_button.setEnabled(False)
+
+    def _on_succeeded(self, rid: int, run: Any) -> None:
+        fps = getattr(run, "fps_measured", None)
+        self.view.progress.setValue(1000)
+        self._finish(rid, "done" + (f" at {fps:.1f} frames/s" if fps else ""))
+        self.run_finished.emit(rid, run)
+
+    def _on_failed(self, rid: int, exc: BaseException) -> None:
+        self._finish(rid, "failed")
+        show_error(self.view, exc)
+
+    def _on_cancelled(self, rid: int) -> None:
+        self._finish(rid, "cancelled \u2014 resume continues where it stopped")

@@ -1,0 +1,205 @@
+"""Review logic: which frame, which skeletons, playback, and role corrections.
+
+The controller is handed the database; series come from the skeleton repository, a role
+correction is stored as the manual override of that track (it wins over suit and geometry).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+from PySide6.QtCore import QObject, QPointF, QTimer, Signal
+from PySide6.QtWidgets import QMenu
+
+from clinic_app.domain.errors import NotFound
+from clinic_app.domain.sessions import SessionRecording
+from clinic_app.domain.skeleton import SkeletonSeries
+from clinic_app.gui.errors import show_error
+from clinic_app.gui.review_view import ReviewView
+from clinic_app.gui.skeleton3d_view import PersonPose3D
+from clinic_app.gui.skeleton_style import ROLE_LABELS
+from clinic_app.gui.video_frames import VideoFrames
+from clinic_app.gui.video_view import Overlay2D
+
+log = logging.getLogger(__name__)
+
+
+class ReviewController(QObject):
+    frame_shown = Signal(int)
+    role_changed = Signal(int, str)  # track id, role
+
+    def __init__(self, view: ReviewView, db: Any | None) -> None:
+        super().__init__(view)
+        self.view = view
+        self.db = db
+        self.frames: VideoFrames | None = None
+        self.series: list[SkeletonSeries] = []
+        self._rows: list[np.ndarray] = []  # per series: frame -> row, -1 where absent
+        self.run_id: int | None = None
+        self.recording: SessionRecording | None = None
+        self.current = 0
+        self.frame_count = 0
+        self._timer = QTimer(self)
+        self._timer.timeout.connect(self._tick)
+        v = view
+        v.prev_button.clicked.connect(lambda: self.step(-1))
+        v.next_button.clicked.connect(lambda: self.step(1))
+        v.play_button.clicked.connect(self.toggle_play)
+        v.slider.valueChanged.connect(self.show_frame)
+        v.timeline.frame_requested.connect(self.show_frame)
+        v.video.skeleton_clicked.connect(self._ask_role)
+        v.filtered_box.toggled.connect(lambda _on: self.reload())
+
+    # --- loading ----------------------------------------------------------------------------
+    def open_recording(self, recording: SessionRecording, run_id: int | None = None) -> None:
+        """Show the recording's latest finished run (or `run_id`)."""
+        from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+
+        if run_id is None:
+            run = RunRepository(self.db).latest_done_run(recording.id)
+            if run is None:
+                raise NotFound(
+                    f"The recording {recording.file_path} has not been processed yet; "
+                    "process it on the Processing page first."
+                )
+            run_id = run.id
+        filtered = self.view.filtered_box.isChecked()
+        series = SkeletonRepository(self.db).load_run_series(run_id, filtered=filtered)
+        self.show_series(recording, run_id, list(series))
+
+    def reload(self) -> None:
+        if self.recording is not None and self.run_id is not None and self.db is not None:
+            try:
+                self.open_recording(self.recording, self.run_id)
+            except Exception as exc:  # noqa: BLE001
+                show_error(self.view, exc)
+
+    def show_series(self, recording: SessionRecording, run_id: int | None,
+                    series: list[SkeletonSeries]) -> None:
+        """Show `series` over the frames of `recording` (also used by tests and the benchmark)."""
+        self.stop()
+        if self.frames is not None:
+            self.frames.close()
+        self.frames = VideoFrames(recording.file_path)
+        self.recording, self.run_id, self.series = recording, run_id, series
+        self.frame_count = max(self.frames.frame_count, recording.frame_count,
+                               *(int(s.frames.max()) + 1 for s in series if len(s)), 1)
+        self._rows = []
+        for s in series:
+            rows = np.full(self.frame_count, -1, np.int64)
+            rows[s.frames.astype(np.int64)] = np.arange(len(s))
+            self._rows.append(rows)
+        v = self.view
+        v.slider.blockSignals(True)
+        v.slider.setRange(0, self.frame_count - 1)
+        v.slider.blockSignals(False)
+        v.title.setText(f"{recording.file_path}  \u00b7  run {run_id}  \u00b7  "
+                        f"{len(series)} tracked people")
+        self._update_coverage()
+        self.show_frame(0)
+
+    def _update_coverage(self) -> None:
+        child = np.zeros(self.frame_count, bool)
+        therapist = np.zeros(self.frame_count, bool)
+        for s in self.series:
+            frames = s.frames[s.valid].astype(np.int64)
+            if s.role == "child":
+                child[frames] = True
+            elif s.role == "therapist":
+                therapist[frames] = True
+        self.view.timeline.set_coverage(child, therapist)
+
+    # --- frames -----------------------------------------------------------------------------
+    def people_at(self, frame: int) -> tuple[list[Overlay2D], list[PersonPose3D]]:
+        overlays, people = [], []
+        for s, rows in zip(self.series, self._rows, strict=True):
+            r = rows[frame] if 0 <= frame < len(rows) else -1
+            if r < 0 or not s.valid[r]:
+                continue
+            overlays.append(Overlay2D(s.track_id, s.role, s.convention, s.keypoints_2d[r], s.boxes[r]))
+            people.append(PersonPose3D(s.role, s.convention, s.joints_3d[r], s.track_id))
+        return overlays, people
+
+    def show_frame(self, frame: int) -> None:
+        if self.frames is None:
+            return
+        frame = int(np.clip(frame, 0, self.frame_count - 1))
+        self.current = frame
+        overlays, people = self.people_at(frame)
+        v = self.view
+        v.video.set_frame(self.frames.frame(frame), overlays)
+        v.view3d.set_people(people)
+        v.top_view.set_people(people)
+        v.timeline.set_current(frame)
+        if v.slider.value() != frame:
+            v.slider.blockSignals(True)
+            v.slider.setValue(frame)
+            v.slider.blockSignals(False)
+        v.frame_label.setText(f"frame {frame + 1} / {self.frame_count}")
+        self.frame_shown.emit(frame)
+
+    def step(self, delta: int) -> None:
+        self.stop()
+        self.show_frame(self.current + delta)
+
+    # --- playback ---------------------------------------------------------------------------
+    def toggle_play(self) -> None:
+        if self._timer.isActive():
+            self.stop()
+        else:
+            self.play()
+
+    def play(self) -> None:
+        if self.frames is None:
+            return
+        if self.current >= self.frame_count - 1:
+            self.show_frame(0)
+        self._timer.start(max(1, int(1000 / (self.frames.fps or 30.0))))
+        self.view.play_button.setText("Pause")
+
+    def stop(self) -> None:
+        self._timer.stop()
+        self.view.play_button.setText("Play")
+
+    def is_playing(self) -> bool:
+        return self._timer.isActive()
+
+    def _tick(self) -> None:
+        if self.current >= self.frame_count - 1:
+            self.stop()
+            return
+        self.show_frame(self.current + 1)
+
+    # --- role correction --------------------------------------------------------------------
+    def _ask_role(self, track_id: int, global_pos: QPointF) -> None:
+        menu = QMenu(self.view)
+        menu.setToolTip("Store who this person is for the whole track")
+        for role in ("child", "therapist"):
+            act = menu.addAction(f"This is the {ROLE_LABELS[role].lower()}")
+            act.triggered.connect(lambda _c=False, r=role: self.set_role(track_id, r))
+        menu.popup(global_pos.toPoint())
+
+    def set_role(self, track_id: int, role: str) -> None:
+        """Store `role` as the manual override of the track and redraw."""
+        try:
+            if self.db is not None and self.run_id is not None:
+                from clinic_app.persistence.repositories import SkeletonRepository
+
+                SkeletonRepository(self.db).set_manual_role(self.run_id, track_id, role)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return
+        self.series = [replace(s, role=role, role_cue="manual") if s.track_id == track_id else s
+                       for s in self.series]
+        self._update_coverage()
+        self.show_frame(self.current)
+        self.role_changed.emit(track_id, role)
+
+    def close(self) -> None:
+        self.stop()
+        if self.frames is not None:
+            self.frames.close()
+            self.frames = None

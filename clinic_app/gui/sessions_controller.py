@@ -1,0 +1,272 @@
+"""Sessions page logic: a child's sessions, creating one, importing recordings with a preview.
+
+Import reads the file's metadata and a thumbnail first (clinic_app.io.video.probe_video) and
+stores nothing until the therapist confirms; the records service recognises a duplicate file
+by its sha256 and refuses it with a sentence.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import logging
+from pathlib import Path
+from typing import Any
+
+from PySide6.QtCore import QObject, Qt, Signal
+from PySide6.QtGui import QPixmap
+from PySide6.QtWidgets import QFileDialog, QTableWidgetItem
+
+from clinic_app.domain.errors import ClinicError, InvalidInput
+from clinic_app.domain.sessions import SessionRecording, TherapySession
+from clinic_app.gui.errors import show_error
+from clinic_app.gui.sessions_view import ImportPreviewDialog, SessionDialog, SessionsView
+
+log = logging.getLogger(__name__)
+
+VIDEO_FILTER = "Videos (*.mp4 *.avi *.mov *.mkv *.m4v);;All files (*)"
+
+
+class SessionsController(QObject):
+    process_requested = Signal(int)  # recording id
+    review_requested = Signal(object)  # SessionRecording
+    recording_imported = Signal(object)  # SessionRecording
+
+    def __init__(self, view: SessionsView, db: Any) -> None:
+        super().__init__(view)
+        self.view, self.db = view, db
+        self._sessions: list[TherapySession] = []
+        self._recordings: list[SessionRecording] = []
+        self.dialog: SessionDialog | ImportPreviewDialog | None = None
+        self._patient_codes: dict[int, str] = {}
+        v = view
+        v.child.currentIndexChanged.connect(lambda _i: self.load_sessions())
+        v.sessions.itemSelectionChanged.connect(self.load_recordings)
+        v.new_session_button.clicked.connect(self.open_new_session_dialog)
+        v.import_button.clicked.connect(self.choose_file_to_import)
+        v.recordings.files_dropped.connect(lambda paths: [self.open_import_preview(p) for p in paths[:1]])
+        v.process_button.clicked.connect(self._process_selected)
+        v.review_button.clicked.connect(self._review_selected)
+        v.recordings.doubleClicked.connect(lambda _i: self._review_selected())
+
+    # --- children and sessions --------------------------------------------------------------
+    def refresh(self) -> None:
+        from clinic_app.domain.patients import Role
+        from clinic_app.services import records
+
+        v = self.view
+        keep = v.child.currentData()
+        try:
+            everyone = records.list_patients(self.db)
+        except Exception as exc:  # noqa: BLE001
+            show_error(v, exc)
+            return
+        self._patient_codes = {p.id: p.code for p in everyone}
+        v.child.blockSignals(True)
+        v.child.clear()
+        for p in everyone:
+            if p.role == Role.CHILD:
+                v.child.addItem(p.code, p.code)
+        idx = v.child.findData(keep)
+        v.child.setCurrentIndex(idx if idx >= 0 else (0 if v.child.count() else -1))
+        v.child.blockSignals(False)
+        self.load_sessions()
+
+    def select_child(self, code: str) -> None:
+        idx = self.view.child.findData(code)
+        if idx < 0:
+            self.refresh()
+            idx = self.view.child.findData(code)
+        self.view.child.setCurrentIndex(idx)
+        self.load_sessions()
+
+    def child_code(self) -> str | None:
+        return self.view.child.currentData()
+
+    def load_sessions(self) -> None:
+        from clinic_app.services import records
+
+        v = self.view
+        code = self.child_code()
+        keep = self.selected_session().id if self.selected_session() else None
+        self._sessions = list(records.list_sessions(self.db, child_code=code)) if code else []
+        v.sessions.blockSignals(True)
+        v.sessions.setRowCount(len(self._sessions))
+        for row, s in enumerate(self._sessions):
+            state = self._session_state(s)
+            cells = (s.session_date.isoformat(), self._patient_codes.get(s.therapist_id, ""), s.activity, state)
+            for col, text in enumerate(cells):
+                v.sessions.setItem(row, col, QTableWidgetItem(text))
+            if s.id == keep:
+                v.sessions.selectRow(row)
+        v.sessions.blockSignals(False)
+        if self._sessions and v.sessions.currentRow() < 0:
+            v.sessions.selectRow(0)
+        self.load_recordings()
+
+    def _session_state(self, s: TherapySession) -> str:
+        from clinic_app.services import records
+
+        recs = records.list_recordings(self.db, session_id=s.id)
+        if not recs:
+            return "no recording"
+        states = [self.recording_state(r.id) for r in recs]
+        done = sum(st == "done" for st in states)
+        return f"{done} of {len(recs)} processed"
+
+    def recording_state(self, recording_id: int) -> str:
+        """'not processed', or the latest run's status ('done', 'cancelled', ...)."""
+        try:
+            from clinic_app.persistence.repositories import RunRepository
+
+            runs = RunRepository(self.db).runs_for_recording(recording_id)
+        except ImportError:
+            return "not processed"
+        if not runs:
+            return "not processed"
+        latest = max(runs, key=lambda r: r.id or 0)
+        return str(latest.status)
+
+    def selected_session(self) -> TherapySession | None:
+        row = self.view.sessions.currentRow()
+        return self._sessions[row] if 0 <= row < len(self._sessions) else None
+
+    def sessions(self) -> list[TherapySession]:
+        return list(self._sessions)
+
+    def create_session(self, therapist_code: str | None, session_date: dt.date,
+                       activity: str = "", notes: str = "") -> TherapySession:
+        from clinic_app.services import records
+
+        code = self.child_code()
+        if not code:
+            raise InvalidInput("Choose a child first; sessions belong to a child.")
+        session = records.create_session(self.db, code, therapist_code, session_date,
+                                         activity=activity, notes=notes)
+        self.load_sessions()
+        for row, s in enumerate(self._sessions):
+            if s.id == session.id:
+                self.view.sessions.selectRow(row)
+        return session
+
+    def open_new_session_dialog(self) -> SessionDialog:
+        from clinic_app.domain.patients import Role
+        from clinic_app.services import records
+
+        d = SessionDialog(self.view)
+        d.therapist.addItem("(none)", None)
+        for p in records.list_patients(self.db, role=Role.THERAPIST):
+            d.therapist.addItem(p.code, p.code)
+        d.buttons.accepted.connect(lambda: self._accept_session(d))
+        self.dialog = d
+        d.open()
+        return d
+
+    def _accept_session(self, d: SessionDialog) -> None:
+        try:
+            self.create_session(d.therapist.currentData(), d.date.date().toPython(),
+                                d.activity.text().strip(), d.notes.toPlainText())
+        except ClinicError as exc:
+            d.error.setText(exc.user_message)
+            return
+        except Exception as exc:  # noqa: BLE001
+            show_error(d, exc)
+            return
+        d.accept()
+
+    # --- recordings -------------------------------------------------------------------------
+    def load_recordings(self) -> None:
+        from clinic_app.services import records
+
+        v = self.view
+        s = self.selected_session()
+        self._recordings = list(records.list_recordings(self.db, session_id=s.id)) if s else []
+        v.recordings.setRowCount(len(self._recordings))
+        for row, r in enumerate(self._recordings):
+            cells = (Path(r.file_path).name, str(r.frame_count), f"{r.fps:.1f}",
+                     f"{r.width}\u00d7{r.height}", self.recording_state(r.id))
+            for col, text in enumerate(cells):
+                item = QTableWidgetItem(text)
+                item.setToolTip(r.file_path)
+                v.recordings.setItem(row, col, item)
+        if self._recordings:
+            v.recordings.selectRow(0)
+
+    def recordings(self) -> list[SessionRecording]:
+        return list(self._recordings)
+
+    def selected_recording(self) -> SessionRecording | None:
+        row = self.view.recordings.currentRow()
+        return self._recordings[row] if 0 <= row < len(self._recordings) else None
+
+    def choose_file_to_import(self) -> None:
+        path, _f = QFileDialog.getOpenFileName(self.view, "Import recording", "", VIDEO_FILTER)
+        if path:
+            self.open_import_preview(path)
+
+    def open_import_preview(self, path: str) -> ImportPreviewDialog | None:
+        """Probe the file and show its metadata and first frame; nothing is stored yet."""
+        from clinic_app.io.video import probe_video
+        from clinic_app.gui.video_frames import thumbnail
+
+        if self.selected_session() is None:
+            show_error(self.view, InvalidInput("Select or create a session first; a recording belongs to a session."))
+            return None
+        try:
+            info = probe_video(path)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return None
+        d = ImportPreviewDialog(self.view)
+        d.path.setText(str(path))
+        d.metadata.setText(f"{info.width}\u00d7{info.height} px, {info.fps:.2f} fps, "
+                           f"{info.frame_count} frames ({info.duration_s:.1f} s)")
+        image = thumbnail(path)
+        d.set_thumbnail(QPixmap.fromImage(image) if image is not None else None)
+        d.camera.addItem("", None)
+        try:
+            from clinic_app.services import records
+
+            for cam in records.list_cameras(self.db):
+                d.camera.addItem(cam.name, cam.name)
+        except Exception:  # noqa: BLE001 - no cameras yet is fine
+            log.debug("cameras not listed", exc_info=True)
+        d.buttons.accepted.connect(lambda: self._accept_import(d, path))
+        self.dialog = d
+        d.open()
+        return d
+
+    def _accept_import(self, d: ImportPreviewDialog, path: str) -> None:
+        try:
+            self.import_recording(path, d.camera.currentText().strip() or None)
+        except ClinicError as exc:
+            d.error.setText(exc.user_message)
+            return
+        except Exception as exc:  # noqa: BLE001
+            show_error(d, exc)
+            return
+        d.accept()
+
+    def import_recording(self, path: str, camera_name: str | None = None) -> SessionRecording:
+        from clinic_app.services import records
+
+        s = self.selected_session()
+        if s is None:
+            raise InvalidInput("Select or create a session first; a recording belongs to a session.")
+        rec = records.import_recording(self.db, s.id, path, camera_name=camera_name)
+        self.load_sessions()
+        self.recording_imported.emit(rec)
+        return rec
+
+    def _process_selected(self) -> None:
+        rec = self.selected_recording()
+        if rec is None:
+            show_error(self.view, InvalidInput("Select a recording to process."))
+            return
+        self.process_requested.emit(rec.id)
+
+    def _review_selected(self) -> None:
+        rec = self.selected_recording()
+        if rec is None:
+            show_error(self.view, InvalidInput("Select a recording to review."))
+            return
+        self.review_requested.emit(rec)

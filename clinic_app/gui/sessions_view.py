@@ -1,0 +1,160 @@
+"""The sessions page: a child's sessions, their recordings, and the import preview."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QDate, Qt, Signal
+from PySide6.QtGui import QDragEnterEvent, QDropEvent, QPixmap
+from PySide6.QtWidgets import (
+    QAbstractItemView,
+    QComboBox,
+    QDateEdit,
+    QDialog,
+    QDialogButtonBox,
+    QFormLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QPlainTextEdit,
+    QPushButton,
+    QTableWidget,
+    QVBoxLayout,
+    QWidget,
+)
+
+
+def _table(headers: list[str]) -> QTableWidget:
+    t = QTableWidget(0, len(headers))
+    t.setHorizontalHeaderLabels(headers)
+    t.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+    t.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+    t.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
+    t.horizontalHeader().setStretchLastSection(True)
+    return t
+
+
+class SessionDialog(QDialog):
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("New session")
+        self.date = QDateEdit(QDate.currentDate())
+        self.date.setCalendarPopup(True)
+        self.date.setDisplayFormat("yyyy-MM-dd")
+        self.therapist = QComboBox()
+        self.activity = QLineEdit()
+        self.activity.setPlaceholderText("e.g. imitation game with the robot")
+        self.notes = QPlainTextEdit()
+        self.notes.setMaximumHeight(60)
+        self.error = QLabel()
+        self.error.setStyleSheet("color: #b03a2e")
+        self.error.setWordWrap(True)
+        form = QFormLayout(self)
+        form.addRow("Date", self.date)
+        form.addRow("Therapist", self.therapist)
+        form.addRow("Activity", self.activity)
+        form.addRow("Notes", self.notes)
+        form.addRow(self.error)
+        self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        self.buttons.rejected.connect(self.reject)
+        form.addRow(self.buttons)
+
+
+class ImportPreviewDialog(QDialog):
+    """What the file holds, before anything is stored."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Import recording")
+        self.thumbnail = QLabel("(no preview)")
+        self.thumbnail.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        self.thumbnail.setMinimumSize(240, 180)
+        self.path = QLabel()
+        self.path.setWordWrap(True)
+        self.metadata = QLabel()
+        self.camera = QComboBox()
+        self.camera.setEditable(True)
+        self.camera.setToolTip("The camera that filmed it (its focal model and intrinsics are used)")
+        self.error = QLabel()
+        self.error.setStyleSheet("color: #b03a2e")
+        self.error.setWordWrap(True)
+        form = QFormLayout(self)
+        form.addRow(self.thumbnail)
+        form.addRow("File", self.path)
+        form.addRow("Video", self.metadata)
+        form.addRow("Camera", self.camera)
+        form.addRow(self.error)
+        self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        self.buttons.button(QDialogButtonBox.StandardButton.Ok).setText("Import")
+        self.buttons.rejected.connect(self.reject)
+        form.addRow(self.buttons)
+
+    def set_thumbnail(self, pixmap: QPixmap | None) -> None:
+        if pixmap is None or pixmap.isNull():
+            self.thumbnail.setText("(no preview)")
+        else:
+            self.thumbnail.setPixmap(pixmap)
+
+
+class RecordingsTable(QTableWidget):
+    """Recordings of the selected session; video files may be dropped on it to import them."""
+
+    files_dropped = Signal(list)
+
+    def __init__(self) -> None:
+        super().__init__(0, 5)
+        self.setHorizontalHeaderLabels(["File", "Frames", "fps", "Size", "Processing"])
+        self.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        self.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
+        self.horizontalHeader().setStretchLastSection(True)
+        self.setAcceptDrops(True)
+        self.setToolTip("Drop video files here to import them into the selected session")
+
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:  # noqa: N802
+        if event.mimeData().hasUrls():
+            event.acceptProposedAction()
+
+    def dragMoveEvent(self, event) -> None:  # noqa: N802
+        if event.mimeData().hasUrls():
+            event.acceptProposedAction()
+
+    def dropEvent(self, event: QDropEvent) -> None:  # noqa: N802
+        paths = [u.toLocalFile() for u in event.mimeData().urls() if u.isLocalFile()]
+        if paths:
+            event.acceptProposedAction()
+            self.files_dropped.emit(paths)
+
+
+class SessionsView(QWidget):
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.child = QComboBox()
+        self.child.setToolTip("The child whose sessions are shown")
+        self.new_session_button = QPushButton("New session\u2026")
+        self.sessions = _table(["Date", "Therapist", "Activity", "Processing"])
+        self.recordings = RecordingsTable()
+        self.import_button = QPushButton("Import recording\u2026")
+        self.import_button.setToolTip("Add a video of this session (Ctrl+I), or drop files on the list")
+        self.process_button = QPushButton("Process")
+        self.process_button.setToolTip("Reconstruct both people in 3D; runs in the background (Ctrl+P)")
+        self.review_button = QPushButton("Review")
+        self.review_button.setToolTip("Watch the recording with the skeletons drawn over it (Ctrl+R)")
+
+        top = QHBoxLayout()
+        top.addWidget(QLabel("Child"))
+        top.addWidget(self.child, 1)
+        top.addWidget(self.new_session_button)
+        sbox = QGroupBox("Sessions")
+        QVBoxLayout(sbox).addWidget(self.sessions)
+        rbox = QGroupBox("Recordings of the selected session")
+        rv = QVBoxLayout(rbox)
+        rv.addWidget(self.recordings)
+        rb = QHBoxLayout()
+        for b in (self.import_button, self.process_button, self.review_button):
+            rb.addWidget(b)
+        rb.addStretch(1)
+        rv.addLayout(rb)
+        layout = QVBoxLayout(self)
+        layout.addLayout(top)
+        layout.addWidget(sbox, 1)
+        layout.addWidget(rbox, 1)

@@ -1,0 +1,136 @@
+"""Settings dialog logic: show the stored settings, validate, save (services.settings)."""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+from PySide6.QtCore import QObject, QPointF, Signal
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import QFileDialog
+
+from clinic_app.domain.errors import ClinicError
+from clinic_app.domain.processing import PlacementMethod
+from clinic_app.gui.errors import show_error
+from clinic_app.gui.settings_view import SettingsView, SuitPickerDialog
+from clinic_app.services import settings as st
+
+log = logging.getLogger(__name__)
+
+
+class SettingsController(QObject):
+    saved = Signal(object)  # AppSettings
+
+    def __init__(self, view: SettingsView, current: st.AppSettings, db: Any | None = None) -> None:
+        super().__init__(view)
+        self.view, self.db = view, db
+        self.settings = current
+        self._suit = current.suit
+        self.picker: SuitPickerDialog | None = None
+        v = view
+        v.database_url.setText(current.database_url)
+        v.model_dir.setText(current.model_dir)
+        v.placement.setCurrentIndex(max(0, v.placement.findData(current.default_placement.value)))
+        if db is not None:
+            try:
+                from clinic_app.services import records
+
+                for cam in records.list_cameras(db):
+                    v.camera.addItem(cam.name)
+            except Exception:  # noqa: BLE001 - cameras are optional here
+                log.debug("cameras not listed", exc_info=True)
+        v.camera.setCurrentText(current.camera_name)
+        v.max_long_side.setValue(current.max_long_side_px)
+        self._show_suit()
+        v.buttons.accepted.connect(self.save)
+        v.reset_suit.clicked.connect(lambda: self.set_suit(st.SuitColour()))
+        v.browse_db.clicked.connect(self._browse_db)
+        v.browse_models.clicked.connect(self._browse_models)
+        v.pick_suit.clicked.connect(self._pick_suit_from_recording)
+
+    def _show_suit(self) -> None:
+        lo, hi = self._suit.hsv_low, self._suit.hsv_high
+        mid = QColor.fromHsv(min(359, lo[0] + hi[0]), int((lo[1] + hi[1]) / 2), int((lo[2] + hi[2]) / 2))
+        self.view.suit_swatch.setStyleSheet(f"background: {mid.name()}; border: 1px solid #888")
+        self.view.suit_label.setText(f"HSV {lo} \u2013 {hi}")
+
+    def set_suit(self, suit: st.SuitColour) -> None:
+        self._suit = suit
+        self._show_suit()
+
+    def collect(self) -> st.AppSettings:
+        """The settings as entered; raises InvalidInput with a sentence when one is refused."""
+        v = self.view
+        return self.settings.replace(
+            database_url=v.database_url.text().strip(),
+            model_dir=v.model_dir.text().strip(),
+            default_placement=PlacementMethod(v.placement.currentData()),
+            camera_name=v.camera.currentText().strip(),
+            max_long_side_px=int(v.max_long_side.value()),
+            suit=self._suit,
+        )
+
+    def save(self) -> st.AppSettings | None:
+        try:
+            new = self.collect()
+            st.save_settings(new)
+        except ClinicError as exc:
+            self.view.error.setText(exc.user_message)
+            return None
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return None
+        self.settings = new
+        self.saved.emit(new)
+        self.view.accept()
+        return new
+
+    def _browse_db(self) -> None:
+        path, _f = QFileDialog.getSaveFileName(self.view, "Database file", "", "SQLite database (*.sqlite *.db)",
+                                               options=QFileDialog.Option.DontConfirmOverwrite)
+        if path:
+            self.view.database_url.setText(path)
+
+    def _browse_models(self) -> None:
+        path = QFileDialog.getExistingDirectory(self.view, "Folder with the model files")
+        if path:
+            self.view.model_dir.setText(path)
+
+    # --- suit picker ------------------------------------------------------------------------
+    def _pick_suit_from_recording(self) -> None:
+        path, _f = QFileDialog.getOpenFileName(self.view, "A recording showing the therapist", "",
+                                               "Videos (*.mp4 *.avi *.mov *.mkv);;All files (*)")
+        if path:
+            self.open_suit_picker(path)
+
+    def open_suit_picker(self, video_path: str, frame_index: int = 0) -> SuitPickerDialog | None:
+        from clinic_app.gui.video_frames import VideoFrames
+
+        try:
+            frames = VideoFrames(video_path, cache_size=1)
+            bgr = frames.bgr(frame_index)
+            image = frames.frame(frame_index)
+            frames.close()
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return None
+        d = SuitPickerDialog(image, self.view)
+        d.picker.picked.connect(lambda pt: self._sample(d, bgr, pt))
+        d.accepted.connect(lambda: self.set_suit(getattr(d, "suit_value", None) or self._suit))
+        self.picker = d
+        d.open()
+        return d
+
+    def _sample(self, d: SuitPickerDialog, bgr, pt: QPointF, radius: int = 4) -> None:
+        x, y = int(pt.x()), int(pt.y())
+        h, w = bgr.shape[:2]
+        if not (0 <= x < w and 0 <= y < h):
+            return
+        patch = bgr[max(0, y - radius): y + radius + 1, max(0, x - radius): x + radius + 1]
+        try:
+            suit = st.suit_from_patch(patch)
+        except ClinicError as exc:
+            d.result_label.setText(exc.user_message)
+            return
+        d.suit_value = suit  # type: ignore[attr-defined]
+        d.result_label.setText(f"Suit colour: HSV {suit.hsv_low} \u2013 {suit.hsv_high}")

@@ -1,0 +1,122 @@
+"""The settings dialog's layout, and the suit colour picker that samples a frame."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QPointF, Qt, Signal
+from PySide6.QtGui import QImage, QMouseEvent, QPainter
+from PySide6.QtWidgets import (
+    QComboBox,
+    QDialog,
+    QDialogButtonBox,
+    QFormLayout,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QPushButton,
+    QSpinBox,
+    QVBoxLayout,
+    QWidget,
+)
+
+PLACEMENT_LABELS = {
+    "crmh-p": "CRMH-p: focal length from each person's height (recommended)",
+    "crmh": "CRMH: one focal length for everyone",
+    "metric-height": "Known camera: scale each body to its recorded height",
+}
+
+
+class SettingsView(QDialog):
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Settings")
+        self.database_url = QLineEdit()
+        self.database_url.setPlaceholderText("default: the clinic database in your user data folder")
+        self.database_url.setToolTip("A SQLite file path or a database URL (for a shared clinic server)")
+        self.browse_db = QPushButton("Browse\u2026")
+        self.model_dir = QLineEdit()
+        self.model_dir.setPlaceholderText("default: the bundled pose model")
+        self.browse_models = QPushButton("Browse\u2026")
+        self.placement = QComboBox()
+        for value, label in PLACEMENT_LABELS.items():
+            self.placement.addItem(label, value)
+        self.camera = QComboBox()
+        self.camera.setEditable(True)
+        self.camera.setToolTip("The camera used when a recording does not name one")
+        self.max_long_side = QSpinBox()
+        self.max_long_side.setRange(0, 8192)
+        self.max_long_side.setSpecialValueText("full resolution")
+        self.max_long_side.setSuffix(" px")
+        self.max_long_side.setToolTip("Shrink frames to this longer side before processing (faster)")
+        self.suit_label = QLabel()
+        self.suit_swatch = QLabel()
+        self.suit_swatch.setFixedSize(48, 20)
+        self.pick_suit = QPushButton("Pick from a frame\u2026")
+        self.pick_suit.setToolTip("Click on the therapist's suit in a frame of a recording")
+        self.reset_suit = QPushButton("Default blue")
+        self.error = QLabel()
+        self.error.setStyleSheet("color: #b03a2e")
+        self.error.setWordWrap(True)
+
+        def row(*ws: QWidget) -> QWidget:
+            w = QWidget()
+            h = QHBoxLayout(w)
+            h.setContentsMargins(0, 0, 0, 0)
+            for x in ws:
+                h.addWidget(x)
+            return w
+
+        form = QFormLayout()
+        form.addRow("Database", row(self.database_url, self.browse_db))
+        form.addRow("Model files", row(self.model_dir, self.browse_models))
+        form.addRow("Placement", self.placement)
+        form.addRow("Camera", self.camera)
+        form.addRow("Processing size", self.max_long_side)
+        form.addRow("Therapist's suit", row(self.suit_swatch, self.suit_label, self.pick_suit, self.reset_suit))
+        self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Save | QDialogButtonBox.StandardButton.Cancel)
+        self.buttons.rejected.connect(self.reject)
+        layout = QVBoxLayout(self)
+        layout.addLayout(form)
+        layout.addWidget(QLabel("A new database location is used after the application restarts."))
+        layout.addWidget(self.error)
+        layout.addWidget(self.buttons)
+
+
+class FramePicker(QWidget):
+    """A frame scaled to fit; a click emits the point in the frame's own pixels."""
+
+    picked = Signal(QPointF)
+
+    def __init__(self, image: QImage, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.image = image
+        self.setMinimumSize(480, 360)
+        self.setCursor(Qt.CursorShape.CrossCursor)
+
+    def _scale(self) -> tuple[float, float, float]:
+        s = min(self.width() / self.image.width(), self.height() / self.image.height())
+        return s, (self.width() - self.image.width() * s) / 2, (self.height() - self.image.height() * s) / 2
+
+    def paintEvent(self, event) -> None:  # noqa: N802
+        p = QPainter(self)
+        s, ox, oy = self._scale()
+        p.drawImage(QPointF(ox, oy), self.image.scaled(int(self.image.width() * s), int(self.image.height() * s)))
+        p.end()
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802
+        s, ox, oy = self._scale()
+        self.picked.emit(QPointF((event.position().x() - ox) / s, (event.position().y() - oy) / s))
+
+
+class SuitPickerDialog(QDialog):
+    def __init__(self, image: QImage, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Click on the therapist's suit")
+        self.picker = FramePicker(image)
+        self.result_label = QLabel("Click on the suit (not on a shadow).")
+        self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        self.buttons.accepted.connect(self.accept)
+        self.buttons.rejected.connect(self.reject)
+        layout = QVBoxLayout(self)
+        layout.addWidget(self.picker, 1)
+        layout.addWidget(self.result_label)
+        layout.addWidget(self.buttons)

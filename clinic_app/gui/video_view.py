@@ -1,0 +1,167 @@
+"""The video player's picture with the 2D skeletons drawn over it, and the coverage timeline.
+
+Layout and painting only: the review controller decides what frame and which skeletons.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QBrush, QColor, QImage, QMouseEvent, QPainter, QPen
+from PySide6.QtWidgets import QSizePolicy, QWidget
+
+from clinic_app.gui.skeleton_style import ROLE_LABELS, bones_for, role_colour
+
+
+@dataclass(frozen=True)
+class Overlay2D:
+    """One skeleton over the frame: pixels of the original video frame."""
+
+    track_id: int
+    role: str
+    convention: str
+    keypoints: np.ndarray  # (J, 2)
+    box_xyxy: np.ndarray  # (4,)
+
+
+class VideoView(QWidget):
+    """A frame scaled to fit, skeletons on top; clicking a skeleton emits its track id."""
+
+    skeleton_clicked = Signal(int, QPointF)  # track id, global position for a menu
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._image: QImage | None = None
+        self._overlays: list[Overlay2D] = []
+        self.setMinimumSize(320, 240)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.setToolTip("Click a skeleton to say whether it is the child or the therapist.")
+
+    def set_frame(self, image: QImage | None, overlays: list[Overlay2D]) -> None:
+        self._image = image
+        self._overlays = overlays
+        self.update()
+
+    def overlays(self) -> list[Overlay2D]:
+        return list(self._overlays)
+
+    def _frame_rect(self) -> tuple[QRectF, float]:
+        """Where the frame is drawn in the widget, and the frame-to-widget scale."""
+        if self._image is None or self._image.isNull():
+            return QRectF(self.rect()), 1.0
+        iw, ih = self._image.width(), self._image.height()
+        scale = min(self.width() / iw, self.height() / ih)
+        w, h = iw * scale, ih * scale
+        return QRectF((self.width() - w) / 2, (self.height() - h) / 2, w, h), scale
+
+    def to_widget(self, xy: np.ndarray) -> np.ndarray:
+        rect, scale = self._frame_rect()
+        return np.asarray(xy, dtype=float) * scale + np.array([rect.x(), rect.y()])
+
+    def paintEvent(self, event) -> None:  # noqa: N802
+        painter = QPainter(self)
+        painter.fillRect(self.rect(), QColor(30, 30, 30))
+        rect, _scale = self._frame_rect()
+        if self._image is not None and not self._image.isNull():
+            painter.drawImage(rect, self._image)
+        else:
+            painter.setPen(QColor(200, 200, 200))
+            painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, "No recording open")
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        for ov in self._overlays:
+            colour = role_colour(ov.role)
+            pts = self.to_widget(ov.keypoints)
+            ok = np.isfinite(pts).all(axis=1)
+            painter.setPen(QPen(colour, 3))
+            for a, b in bones_for(ov.convention, len(pts)):
+                if ok[a] and ok[b]:
+                    painter.drawLine(QPointF(*pts[a]), QPointF(*pts[b]))
+            box = self.to_widget(ov.box_xyxy.reshape(2, 2))
+            painter.setPen(QPen(colour, 1, Qt.PenStyle.DashLine))
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+            painter.drawRect(QRectF(QPointF(*box[0]), QPointF(*box[1])))
+            painter.drawText(QPointF(box[0][0] + 3, box[0][1] + 14),
+                             f"{ROLE_LABELS.get(ov.role, ov.role)} (track {ov.track_id})")
+        painter.end()
+
+    def track_at(self, pos: QPointF) -> int | None:
+        """The track whose box holds `pos` (widget px); the smallest box wins (a child in front)."""
+        hits = []
+        for ov in self._overlays:
+            box = self.to_widget(ov.box_xyxy.reshape(2, 2))
+            if box[0][0] <= pos.x() <= box[1][0] and box[0][1] <= pos.y() <= box[1][1]:
+                hits.append(((box[1] - box[0]).prod(), ov.track_id))
+        return min(hits)[1] if hits else None
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802
+        track = self.track_at(event.position())
+        if track is not None:
+            self.skeleton_clicked.emit(track, event.globalPosition())
+
+
+class TimelineView(QWidget):
+    """Where the child, the therapist and both were reconstructed; click or drag to seek."""
+
+    frame_requested = Signal(int)
+
+    BOTH = QColor(39, 174, 96)
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._child = np.zeros(0, bool)
+        self._therapist = np.zeros(0, bool)
+        self._current = 0
+        self.setFixedHeight(34)
+        self.setToolTip("Orange: only the child; blue: only the therapist; green: both; "
+                        "empty: no one reconstructed. Click to go to that moment.")
+
+    def set_coverage(self, child: np.ndarray, therapist: np.ndarray) -> None:
+        self._child, self._therapist = np.asarray(child, bool), np.asarray(therapist, bool)
+        self.update()
+
+    def set_current(self, frame: int) -> None:
+        self._current = frame
+        self.update()
+
+    def frame_count(self) -> int:
+        return len(self._child)
+
+    def coverage_codes(self) -> np.ndarray:
+        """Per frame: 0 none, 1 child only, 2 therapist only, 3 both."""
+        return self._child.astype(int) + 2 * self._therapist.astype(int)
+
+    def paintEvent(self, event) -> None:  # noqa: N802
+        painter = QPainter(self)
+        painter.fillRect(self.rect(), QColor(236, 236, 236))
+        n = self.frame_count()
+        if n:
+            codes = self.coverage_codes()
+            colours = {1: role_colour("child"), 2: role_colour("therapist"), 3: self.BOTH}
+            w = self.width() / n
+            # draw runs of equal code, not one rectangle per frame
+            change = np.flatnonzero(np.diff(codes)) + 1
+            starts = np.concatenate([[0], change])
+            ends = np.concatenate([change, [n]])
+            for s, e in zip(starts, ends, strict=True):
+                c = int(codes[s])
+                if c:
+                    painter.fillRect(QRectF(s * w, 4, (e - s) * w, self.height() - 8), QBrush(colours[c]))
+            x = (self._current + 0.5) * w
+            painter.setPen(QPen(QColor(0, 0, 0), 2))
+            painter.drawLine(QPointF(x, 0), QPointF(x, self.height()))
+        painter.end()
+
+    def _seek(self, event: QMouseEvent) -> None:
+        n = self.frame_count()
+        if n:
+            frame = int(np.clip(event.position().x() / max(1, self.width()) * n, 0, n - 1))
+            self.frame_requested.emit(frame)
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802
+        self._seek(event)
+
+    def mouseMoveEvent(self, event: QMouseEvent) -> None:  # noqa: N802
+        if event.buttons() & Qt.MouseButton.LeftButton:
+            self._seek(event)

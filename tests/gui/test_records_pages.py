@@ -1,0 +1,191 @@
+"""Patients and sessions pages against a real SQLite database migrated to head."""
+
+from __future__ import annotations
+
+import datetime as dt
+
+import pytest
+
+from clinic_app.services import records
+from tests.conftest import shared_file
+from tests.gui.conftest import screenshot
+
+
+def _add_people(window):
+    p = window.patients
+    p.create_patient("C017", "child", "2019-04", "female", "likes the robot")
+    p.add_height(dt.date(2025, 3, 1), 1.08)
+    p.add_height(dt.date(2026, 2, 1), 1.14)
+    p.create_patient("T02", "therapist")
+    p.add_height(dt.date(2026, 1, 10), 1.71)
+
+
+def test_patient_dialog_registers_and_lists(window, qtbot, database):
+    d = window.patients.open_new_patient_dialog()
+    d.code.setText("C101")
+    d.birth.setText("2020-06")
+    d.buttons.accepted.emit()
+    assert not d.isVisible() and d.error.text() == ""
+    assert records.get_patient(database, "C101").birth_year_month == "2020-06"
+    assert "C101" in window.patients.codes()
+    window.patients_view.search.setText("zzz")
+    assert window.patients.codes() == []
+    window.patients_view.search.setText("c10")
+    assert window.patients.codes() == ["C101"]
+
+
+def test_heights_add_correct_delete_with_chart(window, qtbot, database):
+    _add_people(window)
+    p = window.patients
+    p.select("C017")
+    assert [h.height_m for h in p.heights()] == [1.08, 1.14]
+    assert window.patients_view.heights.rowCount() == 2
+    assert len(window.patients_view.chart._points) == 2
+    window.patients_view.heights.selectRow(1)
+    d = p.open_correct_height_dialog()
+    d.height_m.setValue(1.15)
+    d.buttons.accepted.emit()
+    assert [h.height_m for h in records.list_heights(database, "C017")] == [1.08, 1.15]
+    window.patients_view.heights.selectRow(0)
+    assert not p.delete_selected_height(confirm=lambda _msg: False)  # said no: kept
+    assert len(records.list_heights(database, "C017")) == 2
+    asked = []
+    assert p.delete_selected_height(confirm=lambda msg: asked.append(msg) or True)
+    assert "1.080 m" in asked[0]
+    assert [h.height_m for h in records.list_heights(database, "C017")] == [1.15]
+    screenshot(window, "patients")
+
+
+def test_height_out_of_range_shows_sentence_and_stores_nothing(window, database):
+    _add_people(window)
+    window.patients.select("C017")
+    d = window.patients.open_add_height_dialog()
+    d.height_m.setValue(2.9)
+    d.buttons.accepted.emit()
+    assert d.isVisible()  # stays open for correction
+    assert "height" in d.error.text().lower() and "m" in d.error.text()
+    assert len(records.list_heights(database, "C017")) == 2
+
+
+def test_duplicate_patient_code_is_refused(window, database):
+    _add_people(window)
+    d = window.patients.open_new_patient_dialog()
+    d.code.setText("C017")
+    d.buttons.accepted.emit()
+    assert "already exists" in d.error.text()
+    assert len(records.list_patients(database)) == 2
+
+
+def test_archive_hides_and_restore_brings_back(window, database):
+    _add_people(window)
+    window.patients.select("T02")
+    window.patients.archive(True)
+    assert "T02" not in window.patients.codes()
+    assert records.get_patient(database, "T02").archived
+    window.patients_view.show_archived.setChecked(True)
+    assert "T02" in window.patients.codes()
+    window.patients.select("T02")
+    window.patients.archive(False)
+    assert not records.get_patient(database, "T02").archived
+
+
+def test_report_export_says_not_available_or_writes_pdf(window, tmp_path):
+    from clinic_app.gui import errors
+
+    _add_people(window)
+    window.patients.select("C017")
+    try:
+        import clinic_app.services.reports  # noqa: F401
+    except ImportError:
+        before = len(errors.last_shown)
+        assert window.patients.export_report(str(tmp_path / "r.pdf")) is None
+        assert len(errors.last_shown) == before + 1
+        assert "not available yet" in errors.last_shown[-1][0]
+    else:
+        pytest.skip("the report service exists; its export is tested in test_report_export")
+
+
+def test_session_import_with_preview_and_duplicate(window, qtbot, database):
+    video = shared_file("pose2sim/multi_cam01.mp4")
+    _add_people(window)
+    s = window.sessions
+    s.select_child("C017")
+    d = s.open_new_session_dialog()
+    d.therapist.setCurrentIndex(d.therapist.findData("T02"))
+    d.activity.setText("imitation game")
+    d.date.setDate(dt.date(2026, 3, 2))
+    d.buttons.accepted.emit()
+    assert len(s.sessions()) == 1 and s.sessions()[0].activity == "imitation game"
+    preview = s.open_import_preview(str(video))
+    assert "1088\u00d71920" in preview.metadata.text() or "1920\u00d71088" in preview.metadata.text()
+    assert preview.thumbnail.pixmap() is not None and not preview.thumbnail.pixmap().isNull()
+    assert records.list_recordings(database) == []  # nothing stored before confirming
+    preview.buttons.accepted.emit()
+    assert len(records.list_recordings(database)) == 1
+    assert window.sessions_view.recordings.rowCount() == 1
+    assert window.sessions_view.recordings.item(0, 4).text() == "not processed"
+    # the same file again is recognised
+    again = s.open_import_preview(str(video))
+    again.buttons.accepted.emit()
+    assert again.isVisible() and "imported" in again.error.text().lower()
+    assert len(records.list_recordings(database)) == 1
+    # the patients page shows the session with the child's age on the day
+    window.patients.select("C017")
+    assert "6 y 10 m" in window.patients_view.sessions.item(0).text()
+    screenshot(window.sessions_view, "session")
+
+
+def test_missing_file_shows_sentence_and_stores_nothing(window, tmp_path, database):
+    from clinic_app.gui import errors
+
+    _add_people(window)
+    window.sessions.select_child("C017")
+    window.sessions.create_session("T02", dt.date(2026, 3, 2))
+    before = len(errors.last_shown)
+    assert window.sessions.open_import_preview(str(tmp_path / "gone.mp4")) is None
+    assert "does not exist" in errors.last_shown[-1][0] and len(errors.last_shown) == before + 1
+    assert records.list_recordings(database) == []
+
+
+def test_settings_dialog_saves_and_refuses_bad_size(window, _private_app_home):
+    from clinic_app.domain.processing import PlacementMethod
+    from clinic_app.services import settings as st
+
+    ctl = window.open_settings()
+    v = ctl.view
+    v.placement.setCurrentIndex(v.placement.findData("crmh"))
+    v.max_long_side.setValue(100)  # too small
+    assert ctl.save() is None and "at least 160" in v.error.text()
+    assert not (_private_app_home / "settings.json").exists()
+    v.max_long_side.setValue(960)
+    ctl.set_suit(st.SuitColour((100, 120, 10), (130, 255, 200)))
+    assert ctl.save() is not None
+    stored = st.load_settings()
+    assert stored.default_placement is PlacementMethod.CRMH and stored.max_long_side_px == 960
+    assert window.settings == stored
+    assert window.processing_options()["max_long_side"] == 960
+
+
+def test_suit_picker_samples_a_frame(window, qtbot):
+    from PySide6.QtCore import QPointF
+
+    video = shared_file("pose2sim/single_cam01.mp4")
+    ctl = window.open_settings()
+    d = ctl.open_suit_picker(str(video), 0)
+    d.picker.picked.emit(QPointF(540, 900))
+    assert "Suit colour: HSV" in d.result_label.text()
+    d.accept()
+    assert ctl._suit == d.suit_value
+
+
+def test_window_geometry_is_remembered(qtbot, database):
+    from clinic_app.gui.main_window import MainWindow
+
+    w = MainWindow(database)
+    qtbot.addWidget(w)
+    w.resize(760, 700)  # within the offscreen screen (800 x 800)
+    w.show()
+    w.close()
+    w2 = MainWindow(database)
+    qtbot.addWidget(w2)
+    assert (w2.width(), w2.height()) == (760, 700)
