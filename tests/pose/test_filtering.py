@@ -2,12 +2,20 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 from clinic_app.domain.errors import InvalidInput
-from clinic_app.domain.skeleton import SkeletonSeries
-from clinic_app.pose.filtering import FilterParams, fill_gaps, filter_series, one_euro
+from clinic_app.domain.skeleton import SkeletonSeries, TrackChunk
+from clinic_app.pose.filtering import (
+    FilterParams,
+    StreamFilter,
+    filter_series,
+    gap_may_be_filled,
+    one_euro,
+)
 
 J = 33
 
@@ -61,25 +69,73 @@ def test_short_gap_filled_long_gap_kept() -> None:
     valid[20:25] = False  # 5 frames at 30 fps: filled (max_gap 0.5 s = 15 frames)
     valid[50:80] = False  # 30 frames: kept missing
     series = _series(joints, valid)
-    filled = fill_gaps(series, max_gap_frames=15)
-    assert filled.valid[20:25].all()
-    assert not filled.valid[50:80].any()
-    np.testing.assert_allclose(filled.joints_3d[20:25, 0, 0], line[20:25], atol=1e-6)
-    assert np.isnan(filled.joints_3d[60]).all()
-    out = filter_series(series, FilterParams(max_gap_s=0.5))
-    assert out.valid[20:25].all() and not out.valid[50:80].any()
-    assert np.isfinite(out.joints_3d[out.valid]).all()
+    # Without smoothing (a very high cut-off) the fill is the straight line between the ends.
+    raw_like = FilterParams(min_cutoff_hz=1e6, beta=0.0, max_gap_s=0.5)
+    out = filter_series(series, raw_like)
+    expected = np.r_[np.arange(0, 50), np.arange(80, 100)]
+    np.testing.assert_array_equal(out.frames, expected)
+    assert out.valid.all() and out.filtered
+    np.testing.assert_allclose(out.joints_3d[20:25, 0, 0], line[20:25], atol=1e-5)
+    assert (out.confidences[20:25] == 0.9).all()
+    smoothed = filter_series(series, FilterParams(max_gap_s=0.5))
+    np.testing.assert_array_equal(smoothed.frames, expected)
+    assert np.isfinite(smoothed.joints_3d).all()
 
 
-def test_missing_frames_are_made_dense() -> None:
+def test_frames_never_listed_are_filled_too() -> None:
     n = 10
     joints = np.zeros((n, J, 3))
     frames = np.array([0, 1, 2, 3, 6, 7, 8, 9, 10, 11], np.int32)  # 4 and 5 never listed
     joints[:, :, 0] = frames[:, None]
-    out = fill_gaps(_series(joints, np.ones(n, bool), frames=frames), max_gap_frames=3)
+    out = filter_series(_series(joints, np.ones(n, bool), frames=frames),
+                        FilterParams(min_cutoff_hz=1e6, beta=0.0, max_gap_s=0.1))
     np.testing.assert_array_equal(out.frames, np.arange(12))
-    assert out.valid.all()
-    np.testing.assert_allclose(out.joints_3d[4:6, 0, 0], [4.0, 5.0])
+    np.testing.assert_allclose(out.joints_3d[4:6, 0, 0], [4.0, 5.0], atol=1e-5)
+
+
+def _chunk(series: SkeletonSeries, lo: int, hi: int) -> TrackChunk:
+    k = (series.frames >= lo) & (series.frames < hi)
+    return TrackChunk(track_id=0, role="child", role_cue="suit", convention="blazepose33",
+                      frames=series.frames[k], joints_3d=series.joints_3d[k],
+                      keypoints_2d=series.keypoints_2d[k], confidences=series.confidences[k],
+                      boxes=series.boxes[k], valid=series.valid[k])
+
+
+def test_chunked_filtering_equals_whole_series_and_resumes_from_json() -> None:
+    rng = np.random.default_rng(2)
+    n = 240
+    joints = np.cumsum(rng.normal(0, 0.01, (n, J, 3)), axis=0)
+    valid = np.ones(n, bool)
+    valid[30:36] = False
+    valid[100:160] = False
+    valid[200:203] = False
+    series = _series(joints, valid)
+    params = FilterParams()
+    whole = StreamFilter(30.0, params).filter_track(_chunk(series, 0, n))
+    # Cut where no fillable gap is open (as the processing service does), with a JSON hop.
+    sf = StreamFilter(30.0, params)
+    parts, lo = [], 0
+    for hi in (20, 90, 130, 190, n):
+        assert not gap_may_be_filled(sf.last_frame(0) if lo else None, lo, sf.max_gap_frames)
+        part = sf.filter_track(_chunk(series, lo, hi))
+        if part is not None:
+            parts.append(part)
+        state = json.loads(json.dumps(sf.get_state(), allow_nan=False))
+        sf = StreamFilter(30.0, params)
+        sf.set_state(state)
+        lo = hi
+    np.testing.assert_array_equal(np.concatenate([p.frames for p in parts]), whole.frames)
+    np.testing.assert_array_equal(np.concatenate([p.joints_3d for p in parts]), whole.joints_3d)
+    np.testing.assert_array_equal(np.concatenate([p.keypoints_2d for p in parts]),
+                                  whole.keypoints_2d)
+
+
+def test_open_gap_is_reported_until_too_long_to_fill() -> None:
+    assert gap_may_be_filled(10, 11, 15) is False  # seen on the last frame
+    assert gap_may_be_filled(10, 12, 15) is True
+    assert gap_may_be_filled(10, 26, 15) is True
+    assert gap_may_be_filled(10, 27, 15) is False  # 16 missing: never filled
+    assert gap_may_be_filled(None, 5, 15) is False
 
 
 def test_bad_parameters_are_refused() -> None:

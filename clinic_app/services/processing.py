@@ -1,0 +1,455 @@
+"""Processing a session recording into the therapist's and the child's 3D skeleton series.
+
+    frames (FrameSource, decoded ahead in its own thread)
+      -> pose estimator (every person: box, 2D keypoints, root-relative 3D body, camera)
+      -> Tracker (persistent ids, left/right swap repair) -> RoleAssigner (suit, geometry)
+      -> placement (CRMH-p by default: f from each person's height on the session's date)
+      -> raw and filtered TrackChunks committed one transaction at a time
+
+Resumable: every commit stores, with the chunk, the state of the estimator, the tracker, the
+role evidence and the filter (plain JSON). Calling again with the same backend, placement and
+parameters after a cancel, a failure or a killed process continues from the last committed
+frame, and gives the same stored series as a run that was never interrupted. A run records
+the backend, the versions (backend, clinic_app, LiteRT) and every parameter in its
+`parameters`, so that a result can be reproduced.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from clinic_app.domain.errors import Cancelled, ClinicError, InvalidInput, RecordingError
+from clinic_app.domain.patients import Role
+from clinic_app.domain.processing import PlacementMethod, ProcessingRun, RunStatus
+from clinic_app.domain.skeleton import PersonFrame, TrackChunk
+from clinic_app.domain.task import TaskContext
+from clinic_app.pose.filtering import FilterParams, StreamFilter, gap_may_be_filled
+from clinic_app.pose.roles import RoleAssigner, RoleParams
+from clinic_app.pose.tracking import Tracker, TrackerParams
+
+if TYPE_CHECKING:
+    from clinic_app.persistence.database import Database
+
+log = logging.getLogger(__name__)
+
+#: Frames per committed chunk: at most this much work is redone after a crash.
+DEFAULT_CHUNK_FRAMES = 120
+#: A chunk waits at most this many frames beyond chunk_frames for a short gap to close.
+MAX_CUT_DELAY_FRAMES = 120
+STAGES = ("decode", "detect", "landmarks", "tracking", "placement", "database")
+
+
+def _versions(estimator: Any) -> dict[str, str]:
+    from importlib.metadata import PackageNotFoundError, version
+
+    from clinic_app import __version__
+
+    out = {"clinic_app": __version__, "backend": str(estimator.version)}
+    for dist in ("ai-edge-litert", "numpy", "opencv-python-headless"):
+        try:
+            out[dist] = version(dist)
+        except PackageNotFoundError:
+            out[dist] = "absent"
+    return out
+
+
+@dataclass
+class ProcessingOptions:
+    """Everything that changes a run's result (it all goes into the run's parameters)."""
+
+    placement: PlacementMethod = PlacementMethod.CRMH_P
+    backend: str = "blazepose"
+    max_long_side: int | None = None  # px; None: full resolution
+    max_frames: int | None = None  # process only frames [0, max_frames)
+    focal_px: float | None = None  # crmh only: the one focal length (default: camera fx)
+    mu: float = 2.0
+    tracker: TrackerParams = field(default_factory=TrackerParams)
+    roles: RoleParams = field(default_factory=RoleParams)
+    filter: FilterParams | None = field(default_factory=FilterParams)  # None: no filtered series
+    estimator: dict[str, Any] = field(default_factory=dict)  # backend constructor options
+
+
+@dataclass
+class _Context:
+    """What a run needs from the database, read once at the start."""
+
+    recording: Any
+    session: Any
+    heights: dict[str, float | None]
+    manual: dict[int, str]
+    placer: Any
+    placer_info: dict[str, Any]
+
+
+def _heights(db: Database, session: Any) -> dict[str, float | None]:
+    """Each role's height (m) on the session's date; the therapist's key only if one is set."""
+    from clinic_app.services import records
+
+    def on_date(patient_id: int) -> float | None:
+        rec = records.height_on_date(db, patient_id, session.session_date)
+        return None if rec is None else float(rec.height_m)
+
+    out: dict[str, float | None] = {Role.CHILD.value: on_date(session.child_id)}
+    if session.therapist_id is not None:
+        out[Role.THERAPIST.value] = on_date(session.therapist_id)
+    return out
+
+
+def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any, dict[str, Any]]:
+    from clinic_app.domain.errors import NotFound
+    from clinic_app.domain.focal import PAPER_FOCAL_MODEL
+    from clinic_app.geometry.placement import make_placer
+    from clinic_app.services import records
+
+    camera = records.get_camera(db, recording.camera_id) if recording.camera_id else None
+    intrinsics = camera.intrinsics if camera is not None else None
+    info: dict[str, Any] = {"method": opts.placement.value, "mu": opts.mu}
+    focal_model = None
+    focal_px = opts.focal_px
+    if opts.placement is PlacementMethod.CRMH_P:
+        try:
+            focal_model = records.active_focal_model(db, recording.camera_id)
+        except NotFound:
+            focal_model = PAPER_FOCAL_MODEL  # the paper's fit, until the clinic fits its own
+        info["focal_model"] = {"id": focal_model.id, "name": focal_model.name,
+                               "slope": focal_model.slope, "intercept": focal_model.intercept}
+    elif opts.placement is PlacementMethod.CRMH and focal_px is None and intrinsics is not None:
+        focal_px = 0.5 * (intrinsics.fx + intrinsics.fy)
+    if opts.placement is PlacementMethod.CRMH:
+        info["focal_px"] = focal_px
+    if opts.placement is PlacementMethod.METRIC_HEIGHT and intrinsics is not None:
+        info["intrinsics"] = dataclasses.asdict(intrinsics)
+    placer = make_placer(opts.placement, focal_model=focal_model, focal_px=focal_px,
+                         intrinsics=intrinsics, mu=opts.mu)
+    return placer, info
+
+
+def _to_original(person: PersonFrame, scale: float) -> PersonFrame:
+    """A copy in pixels of the original frame (the weak-perspective camera is scale-free)."""
+    if scale == 1.0:
+        return dataclasses.replace(person)
+    inv = 1.0 / scale
+    return dataclasses.replace(
+        person,
+        box_xyxy=np.asarray(person.box_xyxy, np.float64) * inv,
+        keypoints_2d=np.asarray(person.keypoints_2d, np.float64) * inv,
+    )
+
+
+class _Pipeline:
+    """One invocation over a run: from its frames_done to the end (or max_frames)."""
+
+    def __init__(self, db: Database, run: ProcessingRun, ctx: _Context, opts: ProcessingOptions,
+                 estimator: Any, task: TaskContext | None, timings: dict[str, float],
+                 chunk_frames: int) -> None:
+        from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+
+        self.db, self.run, self.ctx, self.opts = db, run, ctx, opts
+        self.runs, self.skeletons = RunRepository(db), SkeletonRepository(db)
+        self.estimator, self.task, self.timings = estimator, task, timings
+        self.chunk_frames = chunk_frames
+        fps = float(ctx.recording.fps)
+        self.tracker = Tracker(fps=fps, params=opts.tracker, convention=estimator.convention)
+        self.roles = RoleAssigner(heights=ctx.heights, params=opts.roles, manual=ctx.manual)
+        self.filter = StreamFilter(fps, opts.filter) if opts.filter is not None else None
+        self.stored_tracks: set[int] = set()
+        self.buffer: list[tuple[int, list[PersonFrame]]] = []
+        self.last_seen: dict[int, int] = {}  # track -> last frame present (buffer or before)
+        self.total = int(ctx.recording.frame_count)
+        if opts.max_frames is not None:
+            self.total = min(self.total, int(opts.max_frames))
+
+    # -- resume state --------------------------------------------------------------------
+    def state(self, next_frame: int) -> dict[str, Any]:
+        return {
+            "version": 1, "next_frame": next_frame,
+            "estimator": self.estimator.get_state(), "tracker": self.tracker.get_state(),
+            "roles": self.roles.get_state(),
+            "filter": None if self.filter is None else self.filter.get_state(),
+            "stored_tracks": sorted(self.stored_tracks),
+            "last_seen": {str(k): v for k, v in self.last_seen.items()},
+        }
+
+    def restore(self, state: dict[str, Any]) -> None:
+        if int(state.get("version", -1)) != 1 or int(state["next_frame"]) != self.run.frames_done:
+            raise InvalidInput(f"Run {self.run.id}'s saved state does not match its stored frames; "
+                               "start a new run of this recording.")
+        self.estimator.set_state(state["estimator"])
+        self.tracker.set_state(state["tracker"])
+        self.roles.set_state(state["roles"])
+        if self.filter is not None and state.get("filter") is not None:
+            self.filter.set_state(state["filter"])
+        self.stored_tracks = {int(t) for t in state["stored_tracks"]}
+        self.last_seen = {int(k): int(v) for k, v in state["last_seen"].items()}
+
+    # -- the loop ------------------------------------------------------------------------
+    def _add(self, stage: str, seconds: float) -> None:
+        self.timings[stage] = self.timings.get(stage, 0.0) + seconds
+
+    def _may_cut(self, next_frame: int) -> bool:
+        if len(self.buffer) < self.chunk_frames:
+            return False
+        if self.filter is None or len(self.buffer) >= self.chunk_frames + MAX_CUT_DELAY_FRAMES:
+            return True
+        gap = self.filter.max_gap_frames
+        return not any(gap_may_be_filled(f, next_frame, gap) for f in self.last_seen.values())
+
+    def run_frames(self, source: Any) -> int:
+        """Process the source's frames; returns how many were processed in this call."""
+        image_size = source.size
+        processed = 0
+        t_est0 = dict(self.estimator.timings)
+        frames = iter(source)
+        while True:
+            if self.task is not None:
+                self.task.check_cancelled()
+            t0 = time.perf_counter()
+            try:
+                index, frame = next(frames)
+            except StopIteration:
+                break
+            self._add("decode", time.perf_counter() - t0)
+            if index >= self.total:
+                break
+            t1 = time.perf_counter()
+            people = self.estimator.estimate(frame, index)
+            t2 = time.perf_counter()
+            people = self.tracker.update(index, people, frame)
+            self.roles.observe(people, frame, image_size)
+            for p in people:
+                self.last_seen[int(p.track_id)] = index
+            self._add("tracking", time.perf_counter() - t2)
+            self._add("estimate", t2 - t1)
+            self.buffer.append((index, [_to_original(p, source.scale) for p in people]))
+            processed += 1
+            if self._may_cut(index + 1):
+                self.flush(index + 1)
+            if self.task is not None and processed % 5 == 0:
+                self.task.progress(min(1.0, (index + 1) / self.total),
+                                   f"Frame {index + 1} of {self.total}")
+        if self.buffer:
+            self.flush(self.buffer[-1][0] + 1)
+        for key, value in self.estimator.timings.items():
+            self._add(key, value - t_est0.get(key, 0.0))
+        return processed
+
+    def flush(self, stop: int) -> None:
+        """Place the buffered frames with the roles known now and commit them as one chunk."""
+        from clinic_app.geometry.placement import place_joints
+
+        t0 = time.perf_counter()
+        start = self.run.frames_done
+        decided = self.roles.decide()
+        per_track: dict[int, dict[str, list[Any]]] = {}
+        size = (int(self.ctx.recording.width), int(self.ctx.recording.height))
+        for index, people in self.buffer:
+            if not people:
+                continue
+            heights = [self.ctx.heights.get(decided.get(p.track_id, ("unknown", ""))[0])
+                       for p in people]
+            joints = place_joints(self.ctx.placer, people, heights, size)
+            for p, j in zip(people, joints, strict=True):
+                d = per_track.setdefault(int(p.track_id), {k: [] for k in
+                                         ("frames", "joints", "kp", "conf", "boxes")})
+                d["frames"].append(index)
+                d["joints"].append(j)
+                d["kp"].append(np.asarray(p.keypoints_2d))
+                d["conf"].append(np.asarray(p.confidences))
+                d["boxes"].append(np.asarray(p.box_xyxy))
+        chunks: list[TrackChunk] = []
+        for tid in sorted(per_track):
+            d = per_track[tid]
+            role, cue = decided.get(tid, ("unknown", "unknown"))
+            joints = np.stack(d["joints"]).astype(np.float32)
+            raw = TrackChunk(
+                track_id=tid, role=role, role_cue=cue, convention=self.estimator.convention,
+                frames=np.asarray(d["frames"], np.int32), joints_3d=joints,
+                keypoints_2d=np.stack(d["kp"]).astype(np.float32),
+                confidences=np.stack(d["conf"]).astype(np.float32),
+                boxes=np.stack(d["boxes"]).astype(np.float32),
+                valid=np.isfinite(joints).all(axis=(1, 2)),
+            )
+            chunks.append(raw)
+            if self.filter is not None:
+                filtered = self.filter.filter_track(raw, first_frame=start)
+                if filtered is not None:
+                    chunks.append(filtered)
+        self._add("placement", time.perf_counter() - t0)
+        t1 = time.perf_counter()
+        self.stored_tracks |= set(per_track)
+        self.skeletons.commit_chunk(self.run.id, start, stop, chunks, self.state(stop))
+        earlier = {t: decided[t] for t in self.stored_tracks - set(per_track) if t in decided}
+        if earlier:  # roles learnt since those tracks were last stored
+            self.skeletons.update_track_roles(self.run.id, earlier)
+        self.run = dataclasses.replace(self.run, frames_done=stop)
+        self.buffer = []
+        self._add("database", time.perf_counter() - t1)
+        if self.task is not None:
+            self.task.progress(min(1.0, stop / self.total), f"Saved frames up to {stop}")
+
+
+def run_parameters(opts: ProcessingOptions, estimator: Any, ctx: _Context) -> dict[str, Any]:
+    """The run's parameters: everything its result depends on, as plain JSON."""
+    return {
+        "versions": _versions(estimator),
+        "estimator": dict(getattr(estimator, "parameters", {}) or {}) | dict(opts.estimator),
+        "max_long_side": opts.max_long_side,
+        "max_frames": opts.max_frames,
+        "placement": ctx.placer_info,
+        "heights_m": ctx.heights,
+        "tracker": opts.tracker.as_dict(),
+        "roles": opts.roles.as_dict(),
+        "filter": None if opts.filter is None else opts.filter.as_dict(),
+    }
+
+
+def process_recording(
+    db: Database,
+    recording_id: int,
+    *,
+    placement: PlacementMethod | str | None = None,
+    backend: str = "blazepose",
+    options: ProcessingOptions | None = None,
+    task: TaskContext | None = None,
+    chunk_frames: int = DEFAULT_CHUNK_FRAMES,
+    timings: dict[str, float] | None = None,
+) -> ProcessingRun:
+    """Process one recording (or resume its unfinished run) and return the finished run.
+
+    Raises Cancelled after marking the run cancelled when `task` is cancelled; RecordingError
+    (its sentence also stored as the run's error) for a missing, changed, corrupt, truncated or
+    unsupported video, with the chunks committed before it kept; ModelFilesMissing before any
+    run is created. `timings` (if given) receives seconds per stage (see STAGES).
+    """
+    from clinic_app.persistence.repositories import RunRepository
+    from clinic_app.pose.factory import create_estimator
+    from clinic_app.pose.video import FrameSource
+    from clinic_app.services import records
+
+    opts = dataclasses.replace(options or ProcessingOptions(), backend=backend)
+    if placement is not None:
+        try:
+            opts.placement = PlacementMethod(str(placement))
+        except ValueError:
+            raise InvalidInput(f"Unknown placement method {placement!r}; choose one of "
+                               f"{', '.join(m.value for m in PlacementMethod)}.") from None
+    if chunk_frames < 1:
+        raise InvalidInput("A chunk must hold at least one frame.")
+    if opts.max_frames is not None and opts.max_frames < 1:
+        raise InvalidInput("The number of frames to process must be at least 1.")
+    timings = timings if timings is not None else {}
+    recording = records.get_recording(db, recording_id)
+    session = records.get_session(db, recording.session_id)
+    placer, placer_info = _placer(db, recording, opts)
+    estimator = create_estimator(opts.backend, **opts.estimator)
+    try:
+        runs = RunRepository(db)
+        ctx = _Context(recording, session, _heights(db, session), {}, placer, placer_info)
+        params = run_parameters(opts, estimator, ctx)
+        run = runs.find_resumable_run(recording.id, opts.backend, opts.placement, params)
+        if run is None:
+            run = runs.create_run(recording.id, opts.backend, str(estimator.version),
+                                  opts.placement, params)
+        ctx.manual = _manual_roles(db, run.id)
+        run = runs.set_status(run.id, RunStatus.RUNNING)
+        pipeline = _Pipeline(db, run, ctx, opts, estimator, task, timings, chunk_frames)
+        t0 = time.perf_counter()
+        try:
+            if run.frames_done > 0:
+                state = runs.get_resume_state(run.id)
+                if state is None:
+                    raise InvalidInput(f"Run {run.id} has frames but no saved state; "
+                                       "start a new run of this recording.")
+                pipeline.restore(state)
+            with FrameSource(recording.file_path, start_frame=run.frames_done,
+                             max_long_side=opts.max_long_side) as source:
+                _check_same_file(recording, source)
+                processed = pipeline.run_frames(source)
+        except Cancelled:
+            runs.set_status(run.id, RunStatus.CANCELLED)
+            raise
+        except ClinicError as exc:
+            runs.set_status(run.id, RunStatus.FAILED, error=exc.user_message)
+            raise
+        except Exception as exc:
+            runs.set_status(run.id, RunStatus.FAILED,
+                            error="Processing stopped on an unexpected error; see the log.")
+            log.exception("processing run %s failed", run.id)
+            raise ClinicError("Processing stopped on an unexpected error; what was saved is "
+                              "kept. Run again with --verbose for details.",
+                              details=repr(exc)) from exc
+        elapsed = time.perf_counter() - t0
+        fps = processed / elapsed if elapsed > 0 and processed else None
+        run = runs.set_status(run.id, RunStatus.DONE, fps_measured=fps)
+        if task is not None:
+            task.progress(1.0, f"Done: {run.frames_done} frames")
+        return run
+    finally:
+        estimator.close()
+
+
+def _check_same_file(recording: Any, source: Any) -> None:
+    """The file must still be the one imported: a resumed run must not mix two videos."""
+    from clinic_app.io.video import sha256_of
+
+    info = source.info
+    if (info.width, info.height) != (recording.width, recording.height) or (
+        sha256_of(recording.file_path) != recording.sha256
+    ):
+        raise RecordingError(
+            f"{source.path.name} has changed since it was imported; import the file again "
+            "as a new recording."
+        )
+
+
+def _manual_roles(db: Database, run_id: int) -> dict[int, str]:
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    return {t.track_id: t.manual_role for t in SkeletonRepository(db).tracks(run_id)
+            if t.manual_role}
+
+
+def process_session(
+    db: Database,
+    session_id: int,
+    *,
+    task: TaskContext | None = None,
+    on_failure: Callable[[int, ClinicError], None] | None = None,
+    **kwargs: Any,
+) -> list[ProcessingRun]:
+    """Process every recording of a session in turn; one bad file does not stop the others.
+
+    Returns the runs (failed ones included). A cancel stops the whole session.
+    """
+    from clinic_app.persistence.repositories import RunRepository
+    from clinic_app.services import records
+
+    out: list[ProcessingRun] = []
+    recs = records.list_recordings(db, session_id)
+    if not recs:
+        raise InvalidInput(f"Session {session_id} has no recordings; import one first.")
+    for k, rec in enumerate(recs):
+        sub = None
+        if task is not None:
+            sub = TaskContext(
+                on_progress=lambda f, m, k=k: task.progress(
+                    (k + f) / len(recs), f"Recording {k + 1} of {len(recs)}: {m}"),
+                _cancel=task._cancel,  # one cancel flag for the whole session
+            )
+        try:
+            out.append(process_recording(db, rec.id, task=sub, **kwargs))
+        except RecordingError as exc:
+            if on_failure is not None:
+                on_failure(rec.id, exc)
+            failed = [r for r in RunRepository(db).runs_for_recording(rec.id)
+                      if r.status is RunStatus.FAILED]
+            if failed:
+                out.append(failed[-1])
+    return out
