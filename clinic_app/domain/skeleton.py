@@ -41,6 +41,9 @@ class PersonFrame:
     convention: str = "blazepose33"
     track_id: int | None = None
     translation: np.ndarray | None = None  # (3,) metres, set by placement
+    # The backend's own id for the image region it follows between frames (stable while that
+    # region is followed; None where the backend does not follow regions). Not a track id.
+    region_id: int | None = None
 
 
 @dataclass

@@ -1,0 +1,290 @@
+"""Multi-person BlazePose: detect on a schedule, follow each person's region between frames.
+
+Per frame: (1) if nobody is followed, someone was lost in the last frame, or `detect_interval`
+frames have passed, the detector runs on the full frame and on overlapping tiles, and each
+detection not already covered by a followed region starts a new one; (2) the landmark model
+runs on every region; a region whose pose flag falls below `min_pose_score` is dropped (and
+re-detection is requested), the others move to the region their own landmarks 33-34 predict;
+(3) two regions that converged onto one person are merged (the older keeps its id); (4) each
+person's weak-perspective camera is fitted from the 2D and 3D joints.
+
+The followed regions and the schedule counters are the whole state: get_state() writes them
+as JSON-exact floats, so a run resumed with set_state() continues bit for bit.
+
+Outputs (PersonFrame): keypoints_2d in frame px; confidences = visibility x presence (both
+sigmoid outputs of the landmark model, 0..1); joints_3d = BlazePose world landmarks (metres,
+hip-centred, camera axes); box = the extent of the 33 keypoints; score = pose flag;
+region_id = the followed region's id (stable while it is followed, not a track id).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.skeleton import PersonFrame
+from clinic_app.geometry.weak_perspective import fit_weak_perspective
+from clinic_app.pose.blazepose.detector import Detection, PoseDetector
+from clinic_app.pose.blazepose.landmarks import LandmarkModel, LandmarkResult
+from clinic_app.pose.blazepose.roi import Region, region_from_keypoints
+from clinic_app.pose.blazepose.tiling import TILE_FRACTION, TILE_OVERLAP, detection_windows
+from clinic_app.pose.models import WHEEL_VERSION, verify_model_files
+
+STATE_VERSION = 1
+
+#: BlazePose 33: each joint's left/right counterpart (nose and mouth centre map to themselves)
+FLIP_INDEX = np.array(
+    [0, 4, 5, 6, 1, 2, 3, 8, 7, 10, 9, 12, 11, 14, 13, 16, 15, 18, 17, 20, 19, 22, 21,
+     24, 23, 26, 25, 28, 27, 30, 29, 32, 31]
+)
+
+
+@dataclass
+class _Followed:
+    region_id: int
+    region: Region
+
+
+class BlazePoseEstimator:
+    """The bundled default backend (see the module docstring for the per-frame steps).
+
+    detect_interval: frames between scheduled re-detections (1 = every frame).
+    tiles: also detect on tiles (finds small, far people; costs one detector run per tile).
+    min_pose_score: pose-flag threshold below which a region counts as lost (mediapipe: 0.5).
+    max_people: at most this many regions are followed (the highest detection scores win).
+    """
+
+    name = "blazepose"
+    version = f"blazepose-full/mediapipe-{WHEEL_VERSION}"
+    convention = "blazepose33"
+
+    def __init__(
+        self,
+        *,
+        models_dir: str | Path | None = None,
+        detect_interval: int = 10,
+        tiles: bool = True,
+        tile_fraction: float = TILE_FRACTION,
+        tile_overlap: float = TILE_OVERLAP,
+        min_detection_score: float = 0.5,
+        min_pose_score: float = 0.5,
+        max_people: int = 6,
+        same_person_distance: float = 0.1,
+        duplicate_fraction: float = 0.5,
+        refine_with_heatmap: bool = True,
+        num_threads: int = 2,
+    ) -> None:
+        if detect_interval < 1:
+            raise InvalidInput(f"detect_interval must be 1 or more frames, not {detect_interval}.")
+        if max_people < 1:
+            raise InvalidInput(f"max_people must be 1 or more, not {max_people}.")
+        files = verify_model_files(Path(models_dir) if models_dir is not None else None)
+        self.detector = PoseDetector(
+            files["pose_detection.tflite"], num_threads=num_threads, min_score=min_detection_score
+        )
+        self.landmarks = LandmarkModel(
+            files["pose_landmark_full.tflite"], num_threads=num_threads, refine=refine_with_heatmap
+        )
+        self.detect_interval = int(detect_interval)
+        self.tiles = bool(tiles)
+        self.tile_fraction = float(tile_fraction)
+        self.tile_overlap = float(tile_overlap)
+        self.min_pose_score = float(min_pose_score)
+        self.max_people = int(max_people)
+        self.same_person_distance = float(same_person_distance)
+        self.duplicate_fraction = float(duplicate_fraction)
+        self._windows: dict[tuple[int, int], list] = {}
+        self.timings: dict[str, float] = {}
+        self.counts: dict[str, int] = {}
+        self.reset()
+
+    # -- parameters a run records ----------------------------------------------------------
+    @property
+    def parameters(self) -> dict[str, Any]:
+        return {
+            "detect_interval": self.detect_interval,
+            "tiles": self.tiles,
+            "tile_fraction": self.tile_fraction,
+            "tile_overlap": self.tile_overlap,
+            "min_detection_score": self.detector.min_score,
+            "min_pose_score": self.min_pose_score,
+            "max_people": self.max_people,
+            "same_person_distance": self.same_person_distance,
+            "duplicate_fraction": self.duplicate_fraction,
+            "refine_with_heatmap": self.landmarks.refine,
+        }
+
+    # -- state -------------------------------------------------------------------------------
+    def reset(self) -> None:
+        self._followed: list[_Followed] = []
+        self._next_id = 0
+        self._last_detect: int | None = None
+        self._redetect = True
+        self.timings = {"detect": 0.0, "landmarks": 0.0, "postprocess": 0.0}
+        self.counts = {"frames": 0, "detector_runs": 0, "landmark_runs": 0}
+
+    def get_state(self) -> dict[str, Any]:
+        return {
+            "version": STATE_VERSION,
+            "regions": [{"id": f.region_id, **f.region.to_dict()} for f in self._followed],
+            "next_id": self._next_id,
+            "last_detect": self._last_detect,
+            "redetect": self._redetect,
+        }
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        if state.get("version") != STATE_VERSION:
+            raise InvalidInput(
+                "The saved pose-tracking state comes from another version of the BlazePose "
+                "backend; process the recording again from the start."
+            )
+        self._followed = [_Followed(int(r["id"]), Region.from_dict(r)) for r in state["regions"]]
+        self._next_id = int(state["next_id"])
+        last = state["last_detect"]
+        self._last_detect = None if last is None else int(last)
+        self._redetect = bool(state["redetect"])
+
+    # -- per frame ---------------------------------------------------------------------------
+    def _windows_for(self, width: int, height: int) -> list:
+        key = (width, height)
+        if key not in self._windows:
+            self._windows[key] = detection_windows(
+                width, height, tiles=self.tiles, fraction=self.tile_fraction,
+                overlap=self.tile_overlap,
+            )
+        return self._windows[key]
+
+    def _due(self, frame_index: int) -> bool:
+        return (
+            self._redetect
+            or not self._followed
+            or self._last_detect is None
+            or frame_index - self._last_detect >= self.detect_interval
+            or frame_index < self._last_detect  # the caller went back in the video
+        )
+
+    def _add_new(self, detections: list[Detection]) -> None:
+        """Start a region for each detection that no followed region already covers.
+
+        The same person: the detection's hip centre lies within `same_person_distance` of a
+        followed region's side from that region's centre (the region is centred on the hips).
+        Boxes are not compared, because a child beside or behind an adult overlaps the adult's
+        box heavily while being someone else.
+        """
+        for det in sorted(detections, key=lambda d: -d.score):
+            if len(self._followed) >= self.max_people:
+                break
+            region = region_from_keypoints(det.keypoints[0], det.keypoints[1])
+            if self._followed:
+                centres = np.array([[f.region.cx, f.region.cy] for f in self._followed])
+                sizes = np.array([f.region.size for f in self._followed])
+                dist = np.hypot(*(centres - [region.cx, region.cy]).T)
+                if (dist < self.same_person_distance * np.minimum(sizes, region.size)).any():
+                    continue
+            self._followed.append(_Followed(self._next_id, region))
+            self._next_id += 1
+
+    def estimate(self, frame_bgr: np.ndarray, frame_index: int) -> list[PersonFrame]:
+        if frame_bgr.ndim != 3 or frame_bgr.shape[2] != 3 or frame_bgr.dtype != np.uint8:
+            raise InvalidInput("A video frame must be an 8-bit colour image (H x W x 3).")
+        height, width = frame_bgr.shape[:2]
+        self.counts["frames"] += 1
+        t0 = time.perf_counter()
+        first_new = self._next_id
+        if self._due(frame_index):
+            windows = self._windows_for(width, height)
+            self._add_new(self.detector.detect(frame_bgr, windows))
+            self.counts["detector_runs"] += len(windows)
+            self._last_detect = frame_index
+            self._redetect = False
+        t1 = time.perf_counter()
+        results: list[tuple[_Followed, LandmarkResult]] = []
+        kept: list[_Followed] = []
+        for followed in self._followed:
+            result = self.landmarks.run(frame_bgr, followed.region)
+            self.counts["landmark_runs"] += 1
+            if result.pose_score < self.min_pose_score:
+                # Someone followed until now is lost: look again next frame. A detection that
+                # the landmark model rejects at once was a false alarm and asks for nothing.
+                if followed.region_id < first_new:
+                    self._redetect = True
+                continue
+            results.append((followed, result))
+        t2 = time.perf_counter()
+        people = self._merge_duplicates(results, first_new)
+        for followed, result in people:
+            kept.append(_Followed(followed.region_id, result.next_region))
+        self._followed = kept
+        out = [self._person(f.region_id, r) for f, r in people]
+        self.timings["detect"] += t1 - t0
+        self.timings["landmarks"] += t2 - t1
+        self.timings["postprocess"] += time.perf_counter() - t2
+        return out
+
+    def _merge_duplicates(
+        self, results: list[tuple[_Followed, LandmarkResult]], first_new: int
+    ) -> list[tuple[_Followed, LandmarkResult]]:
+        """Drop a younger region whose skeleton lies on an older one's (one person, two regions).
+
+        With r = `same_person_distance` x the larger box side, the younger skeleton is a
+        duplicate when at least `duplicate_fraction` of its joints lie within r of the same
+        joint of the older one (left and right may be swapped), or, for a region started in
+        this frame, within r of any joint of the older one: a detection that takes one body's
+        upper half for a whole person puts most of its joints on that body. Established
+        regions are not judged by the second rule, because a person passing behind another
+        has many joints near the other's (measured on multi_cam01: the man behind the
+        woman). Real people side by side score 0.0 on both.
+        """
+        if len(results) < 2:
+            return results
+        order = sorted(range(len(results)), key=lambda i: results[i][0].region_id)
+        keep: list[int] = []
+        for i in order:
+            ki = results[i][1].keypoints_2d
+            size_i = float(np.ptp(ki, axis=0).max())
+            is_new = results[i][0].region_id >= first_new
+            duplicate = False
+            for j in keep:
+                kj = results[j][1].keypoints_2d
+                radius = self.same_person_distance * max(size_i, float(np.ptp(kj, axis=0).max()))
+                same = np.linalg.norm(ki - kj, axis=-1)
+                mirrored = np.linalg.norm(ki - kj[FLIP_INDEX], axis=-1)
+                if (np.minimum(same, mirrored) < radius).mean() >= self.duplicate_fraction:
+                    duplicate = True
+                elif is_new:
+                    gaps = np.linalg.norm(ki[:, None, :] - kj[None, :, :], axis=-1).min(axis=1)
+                    duplicate = bool((gaps < radius).mean() >= self.duplicate_fraction)
+                if duplicate:
+                    break
+            if not duplicate:
+                keep.append(i)
+        return [results[i] for i in keep]
+
+    @staticmethod
+    def _person(region_id: int, result: LandmarkResult) -> PersonFrame:
+        box = _extent(result.keypoints_2d)
+        conf = result.visibility * result.presence
+        cam = fit_weak_perspective(result.world, result.keypoints_2d, conf, box)
+        return PersonFrame(
+            box_xyxy=box.astype(np.float32),
+            keypoints_2d=result.keypoints_2d.astype(np.float32),
+            confidences=conf.astype(np.float32),
+            joints_3d=result.world.astype(np.float32),
+            cam=cam.astype(np.float32),
+            score=float(result.pose_score),
+            convention="blazepose33",
+            region_id=region_id,
+        )
+
+    def close(self) -> None:
+        self.detector.close()
+        self.landmarks.close()
+
+
+def _extent(points: np.ndarray) -> np.ndarray:
+    return np.concatenate([points.min(axis=0), points.max(axis=0)])

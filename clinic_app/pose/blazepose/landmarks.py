@@ -1,0 +1,120 @@
+"""The BlazePose full landmark model on one rotated region: 33 joints in the frame and in metres.
+
+pose_landmark_full.tflite sees a 256 x 256 RGB crop in [0, 1] (the region turned upright) and
+returns 39 landmarks x (x, y, z, visibility logit, presence logit) in crop pixels (0-32 the body,
+33 hip centre and 34 body-circle point for the next region, 35-38 unused here), a pose flag
+(probability that a person is in the crop), a segmentation mask, a 64 x 64 x 39 heatmap and
+39 x 3 world landmarks in metres, hip-centred, in the upright crop's axes. Constants follow
+mediapipe 0.10.14's pose_landmark_by_roi graph (sigmoid on visibility and presence; heatmap
+refinement with a 7 x 7 kernel where its peak is at least 0.5; world landmarks turned back by
+the region's rotation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from clinic_app.pose.blazepose.roi import (
+    Region,
+    crop,
+    crop_points_to_frame,
+    region_from_keypoints,
+    rotate_xy,
+)
+
+INPUT_SIZE = 256
+NUM_LANDMARKS = 39
+NUM_BODY = 33
+HEATMAP_KERNEL = 7
+HEATMAP_MIN_CONFIDENCE = 0.5
+
+
+def _sigmoid(x: np.ndarray) -> np.ndarray:
+    return 1.0 / (1.0 + np.exp(-np.clip(x, -80.0, 80.0)))
+
+
+@dataclass
+class LandmarkResult:
+    """One person's landmarks from one region."""
+
+    keypoints_2d: np.ndarray  # (33, 2) frame px
+    visibility: np.ndarray  # (33,) 0..1: the joint is in view, not hidden
+    presence: np.ndarray  # (33,) 0..1: the joint is inside the crop
+    world: np.ndarray  # (33, 3) metres, hip-centred, camera axes (x right, y down, z forward)
+    pose_score: float  # the pose flag, 0..1
+    next_region: Region  # where to look in the next frame (from landmarks 33, 34)
+
+
+def refine_from_heatmap(points_norm: np.ndarray, heatmap_logits: np.ndarray) -> np.ndarray:
+    """(J, 2) crop-normalised points moved to the heatmap's local centre of mass (mediapipe rule).
+
+    heatmap_logits: (64, 64, >=J). Points whose 7 x 7 neighbourhood peaks below 0.5 stay put.
+    """
+    size_h, size_w = heatmap_logits.shape[:2]
+    half = (HEATMAP_KERNEL - 1) // 2
+    out = points_norm.copy()
+    cols = (points_norm[:, 0] * size_w).astype(np.int64)
+    rows = (points_norm[:, 1] * size_h).astype(np.int64)
+    offsets = np.arange(-half, half + 1)
+    for j in range(points_norm.shape[0]):
+        c, r = cols[j], rows[j]
+        if not (0 <= c < size_w and 0 <= r < size_h):
+            continue
+        rr = r + offsets
+        cc = c + offsets
+        rr = rr[(rr >= 0) & (rr < size_h)]
+        cc = cc[(cc >= 0) & (cc < size_w)]
+        patch = _sigmoid(heatmap_logits[rr[:, None], cc[None, :], j].astype(np.float64))
+        total = patch.sum()
+        if patch.max() >= HEATMAP_MIN_CONFIDENCE and total > 0:
+            out[j, 0] = (patch.sum(axis=0) @ cc) / size_w / total
+            out[j, 1] = (patch.sum(axis=1) @ rr) / size_h / total
+    return out
+
+
+class LandmarkModel:
+    """Runs pose_landmark_full.tflite on regions of a frame."""
+
+    def __init__(self, model_path: Path, *, num_threads: int = 2, refine: bool = True) -> None:
+        from ai_edge_litert.interpreter import Interpreter
+
+        self._interpreter = Interpreter(model_path=str(model_path), num_threads=num_threads)
+        self._interpreter.allocate_tensors()
+        self._input = self._interpreter.get_input_details()[0]["index"]
+        by_shape = {tuple(d["shape"][1:]): d["index"] for d in self._interpreter.get_output_details()}
+        self._landmarks_out = by_shape[(NUM_LANDMARKS * 5,)]
+        self._flag_out = by_shape[(1,)]
+        self._heatmap_out = by_shape[(64, 64, NUM_LANDMARKS)]
+        self._world_out = by_shape[(NUM_LANDMARKS * 3,)]
+        self.refine = refine
+
+    def run(self, frame_bgr: np.ndarray, region: Region) -> LandmarkResult:
+        import cv2
+
+        patch = crop(frame_bgr, region, INPUT_SIZE, replicate=True)
+        rgb = cv2.cvtColor(patch, cv2.COLOR_BGR2RGB).astype(np.float32) * np.float32(1.0 / 255.0)
+        self._interpreter.set_tensor(self._input, rgb[None])
+        self._interpreter.invoke()
+        raw = self._interpreter.get_tensor(self._landmarks_out)[0].reshape(NUM_LANDMARKS, 5)
+        flag = float(self._interpreter.get_tensor(self._flag_out)[0, 0])
+        world = self._interpreter.get_tensor(self._world_out)[0].reshape(NUM_LANDMARKS, 3)
+        points = raw[:, :2].astype(np.float64) / INPUT_SIZE
+        if self.refine:
+            heatmap = self._interpreter.get_tensor(self._heatmap_out)[0]
+            points[:NUM_BODY] = refine_from_heatmap(points[:NUM_BODY], heatmap)
+        in_frame = crop_points_to_frame(points, region)
+        next_region = region_from_keypoints(in_frame[33], in_frame[34])
+        return LandmarkResult(
+            keypoints_2d=in_frame[:NUM_BODY],
+            visibility=_sigmoid(raw[:NUM_BODY, 3].astype(np.float64)),
+            presence=_sigmoid(raw[:NUM_BODY, 4].astype(np.float64)),
+            world=rotate_xy(world[:NUM_BODY].astype(np.float64), region.rotation),
+            pose_score=flag,
+            next_region=next_region,
+        )
+
+    def close(self) -> None:
+        self._interpreter = None  # type: ignore[assignment]
