@@ -11,7 +11,7 @@ Definitions (ISB-like planes, Wu et al. 2005, simplified for skeleton joints wit
 
 - shoulder flexion: the upper arm (shoulder -> elbow) projected onto the sagittal plane
   (up, forward), angle from hanging down (-up), positive forwards: 0 at rest, 90 arm pointing
-  forward, 180 overhead; negative is extension. NaN where the arm lies within 30 degrees of the
+  forward, 180 overhead; negative is extension (read in [-90, 270), so no jump overhead). NaN where the arm lies within 30 degrees of the
   frontal axis (the projection is too short to give a direction).
 - shoulder abduction: the same in the frontal plane (up, outward), positive away from the body.
 - hip flexion: the thigh (hip -> knee) in the sagittal plane, from -up, positive forwards.
@@ -31,6 +31,9 @@ SIDES = ("left", "right")
 
 #: Projections shorter than sin(30 deg) of the segment give no planar angle.
 _MIN_PROJECTED_FRACTION = 0.5
+#: Planar angles read in [-90, 270): an arm past overhead (hyperabduction, 190 degrees) must
+#: not jump to -170 and fake a 360 degree range; nobody reaches -90 of extension.
+WRAP_BELOW_DEG = -90.0
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -58,6 +61,7 @@ def _planar_angle(seg: np.ndarray, down: np.ndarray, towards: np.ndarray) -> np.
     with np.errstate(invalid="ignore", divide="ignore"):
         ok = np.hypot(a, b) >= _MIN_PROJECTED_FRACTION * length
     out = np.degrees(np.arctan2(b, a))
+    out = np.where(out < WRAP_BELOW_DEG, out + 360.0, out)
     return np.where(ok, out, np.nan)
 
 
