@@ -1,0 +1,81 @@
+"""`clinic-app process RECORDING_ID | --session ID`: 3D skeletons from session recordings."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from clinic_app.cli._db import add_json, open_db
+from clinic_app.domain.processing import PlacementMethod
+
+COLUMNS = ["id", "recording_id", "status", "placement", "frames_done", "fps_measured", "error"]
+HEADERS = ["run", "recording", "status", "placement", "frames", "fps", "error"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "process",
+        help="reconstruct the therapist's and child's 3D skeletons from a recording "
+        "(resumes an unfinished run)",
+    )
+    target = parser.add_mutually_exclusive_group(required=True)
+    target.add_argument("recording_id", type=int, nargs="?", help="the recording to process")
+    target.add_argument("--session", type=int, metavar="ID", help="every recording of a session")
+    parser.add_argument("--placement", choices=[m.value for m in PlacementMethod],
+                        help="how people are placed in 3D (default crmh-p)")
+    parser.add_argument("--backend", default="blazepose", help="pose backend (default blazepose)")
+    parser.add_argument("--max-long-side", type=int, metavar="PX",
+                        help="scale frames so their long side is at most PX (faster)")
+    parser.add_argument("--max-frames", type=int, metavar="N", help="process only the first N frames")
+    parser.add_argument("--chunk-frames", type=int, default=None, metavar="N",
+                        help="frames per saved chunk (at most this much is redone after a crash)")
+    parser.add_argument("--no-filter", action="store_true",
+                        help="store only the raw series (no smoothed, gap-filled copy)")
+    parser.add_argument("--quiet", action="store_true", help="no progress lines")
+    add_json(parser)
+    parser.set_defaults(handler=_process)
+
+
+def _progress(quiet: bool):
+    last = {"pct": -1}
+
+    def show(fraction: float, message: str) -> None:
+        pct = int(fraction * 100)
+        if quiet or pct == last["pct"]:
+            return
+        last["pct"] = pct
+        print(f"{pct:3d}%  {message}", file=sys.stderr, flush=True)
+
+    return show
+
+
+def _process(args: argparse.Namespace) -> int:
+    from clinic_app.cli._output import print_json, print_table, to_jsonable
+    from clinic_app.domain.task import TaskContext
+    from clinic_app.services import processing
+
+    db = open_db(args)
+    opts = processing.ProcessingOptions(max_long_side=args.max_long_side,
+                                        max_frames=args.max_frames)
+    if args.no_filter:
+        opts.filter = None
+    kwargs = {"placement": args.placement, "backend": args.backend, "options": opts}
+    if args.chunk_frames is not None:
+        kwargs["chunk_frames"] = args.chunk_frames
+    task = TaskContext(on_progress=_progress(args.quiet or args.json))
+    failures: list[str] = []
+    if args.session is not None:
+        runs = processing.process_session(
+            db, args.session, task=task,
+            on_failure=lambda rid, exc: failures.append(f"recording {rid}: {exc.user_message}"),
+            **kwargs,
+        )
+    else:
+        runs = [processing.process_recording(db, args.recording_id, task=task, **kwargs)]
+    if args.json:
+        print_json(runs)
+    else:
+        print_table([to_jsonable(r) for r in runs], COLUMNS, HEADERS)
+    for line in failures:
+        print(f"Error: {line}", file=sys.stderr)
+    return 1 if failures else 0

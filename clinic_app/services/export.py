@@ -1,0 +1,62 @@
+"""A run's skeletons as a CSV file: one row per frame, person and joint.
+
+Columns: frame, time_s, track, role, joint, x, y, z (metres, camera frame: x right, y down,
+z forward), confidence (0..1). Frames where a person was not reconstructed are left out. The
+file is written beside its destination and renamed into place, so an interrupted export never
+leaves a half-written file under the requested name.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from clinic_app.domain.errors import InvalidInput, NotFound
+
+if TYPE_CHECKING:
+    from clinic_app.persistence.database import Database
+
+HEADER = ("frame", "time_s", "track", "role", "joint", "x", "y", "z", "confidence")
+
+
+def export_run_csv(db: Database, run_id: int, path: str | os.PathLike[str], *,
+                   filtered: bool = False) -> int:
+    """Write run `run_id`'s skeletons to `path` (CSV); returns the number of data rows."""
+    from clinic_app.geometry.conventions import get_convention
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    target = Path(path).expanduser()
+    if target.is_dir():
+        raise InvalidInput(f"{target} is a folder; give a file name such as skeletons.csv.")
+    if not target.parent.is_dir():
+        raise InvalidInput(f"The folder {target.parent} does not exist.")
+    series = SkeletonRepository(db).load_run_series(run_id, filtered=filtered)
+    if not series:
+        what = "filtered skeletons" if filtered else "skeletons"
+        raise NotFound(f"Run {run_id} has no {what} stored yet; process the recording first.")
+    rows = 0
+    fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=".csv", dir=target.parent)
+    try:
+        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(HEADER)
+            for s in sorted(series, key=lambda s: s.track_id):
+                names = get_convention(s.convention).joints
+                times = s.times_s
+                for k in np.flatnonzero(s.valid):
+                    frame, t = int(s.frames[k]), f"{times[k]:.4f}"
+                    for j, name in enumerate(names):
+                        x, y, z = (float(v) for v in s.joints_3d[k, j])
+                        writer.writerow((frame, t, s.track_id, s.role, name, f"{x:.5f}",
+                                         f"{y:.5f}", f"{z:.5f}", f"{float(s.confidences[k, j]):.4f}"))
+                        rows += 1
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return rows
