@@ -10,8 +10,10 @@ Layout of a payload for n frames of J joints (all little-endian, in this order):
     valid         bits    ceil(n/8)   np.packbits of the (n,) bool mask
 
 That is 4 + 24 J + 16 bytes plus one bit per frame: 812 bytes per person-frame for J = 33
-(BlazePose), under the 1 KB target before compression. Codec "f32" stores it raw; "f32z"
-deflates it (zlib level 1, fast; invalid frames are NaN and compress to almost nothing).
+(BlazePose), under the 1 KB target uncompressed. Codec "f32" (the default) stores it raw: the
+fastest to write and read. Codec "f32z" byte-shuffles the 4-byte words (all first bytes, then
+all second bytes..., as Blosc does: exponents sit together and deflate well) and compresses
+with zlib level 1: about 20 % smaller on jittery real-valued data, about 3x slower to write.
 The shape (n, J) and the dtype are stored in their own columns beside the payload.
 """
 
@@ -84,8 +86,10 @@ def encode(arrays: ChunkArrays, codec: str = CODEC_ZLIB) -> bytes:
         np.ascontiguousarray(arrays.boxes, dtype="<f4").tobytes(),
         np.packbits(np.asarray(arrays.valid, dtype=bool)).tobytes(),
     ]
-    raw = b"".join(parts)
-    return zlib.compress(raw, ZLIB_LEVEL) if codec == CODEC_ZLIB else raw
+    if codec == CODEC_RAW:
+        return b"".join(parts)
+    words = np.frombuffer(b"".join(parts[:-1]), dtype=np.uint8).reshape(-1, 4)
+    return zlib.compress(np.ascontiguousarray(words.T).tobytes() + parts[-1], ZLIB_LEVEL)
 
 
 def payload_size(n: int, j: int) -> int:
@@ -96,7 +100,10 @@ def payload_size(n: int, j: int) -> int:
 def decode(payload: bytes, codec: str, n: int, j: int) -> ChunkArrays:
     """The arrays of a payload of n frames of j joints (read-only views where possible)."""
     if codec == CODEC_ZLIB:
-        raw = zlib.decompress(payload)
+        shuffled = zlib.decompress(payload)
+        n_words = (len(shuffled) - (n + 7) // 8) // 4
+        planes = np.frombuffer(shuffled, dtype=np.uint8, count=n_words * 4).reshape(4, n_words)
+        raw = np.ascontiguousarray(planes.T).tobytes() + shuffled[n_words * 4:]
     elif codec == CODEC_RAW:
         raw = bytes(payload)
     else:

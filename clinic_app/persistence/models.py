@@ -190,7 +190,8 @@ class SkeletonChunkRow(Base):
 
     `payload` layout (codec `codec`, see clinic_app.persistence.codec): little-endian int32
     frames (n), float32 joints_3d (n, J, 3), keypoints_2d (n, J, 2), confidences (n, J),
-    boxes (n, 4), then the validity mask packed to bits; zlib-compressed when codec says so.
+    boxes (n, 4), then the validity mask packed to bits; byte-shuffled and zlib-compressed for
+    codec "f32z".
     """
 
     __tablename__ = "skeleton_chunks"

@@ -196,7 +196,7 @@ def _validated(chunk: TrackChunk, frame_start: int, frame_stop: int) -> codec.Ch
 class SkeletonRepository:
     """Tracked people of a run and their skeleton series, stored in chunks of frames."""
 
-    def __init__(self, db: Database, *, codec_name: str = codec.CODEC_ZLIB) -> None:
+    def __init__(self, db: Database, *, codec_name: str = codec.CODEC_RAW) -> None:
         self.db = db
         self.codec_name = codec_name
 

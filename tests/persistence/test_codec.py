@@ -1,0 +1,59 @@
+"""The skeleton array codec: exact round trips, compact sizes, and refusal of bad payloads."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from clinic_app.persistence import codec
+
+
+def arrays(n: int, j: int = 33, seed: int = 0) -> codec.ChunkArrays:
+    rng = np.random.default_rng(seed)
+    valid = rng.random(n) > 0.3
+    joints = rng.normal(size=(n, j, 3)).astype(np.float32)
+    joints[~valid] = np.nan
+    return codec.ChunkArrays(
+        frames=np.arange(100, 100 + n, dtype=np.int32),
+        joints_3d=joints,
+        keypoints_2d=rng.normal(size=(n, j, 2)).astype(np.float32),
+        confidences=rng.random((n, j)).astype(np.float32),
+        boxes=rng.random((n, 4)).astype(np.float32),
+        valid=valid,
+    )
+
+
+@pytest.mark.parametrize("name", codec.CODECS)
+@pytest.mark.parametrize("n", [1, 7, 8, 9, 301])
+def test_round_trip_is_bit_exact(name, n):
+    a = arrays(n)
+    payload = codec.encode(a, name)
+    b = codec.decode(payload, name, n, 33)
+    for field in ("frames", "joints_3d", "keypoints_2d", "confidences", "boxes", "valid"):
+        x, y = getattr(a, field), getattr(b, field)
+        assert x.shape == y.shape and x.dtype == y.dtype, field
+        assert x.tobytes() == y.tobytes(), field  # NaN included, bit for bit
+
+
+def test_sizes_per_person_frame():
+    n = 300
+    raw = codec.encode(arrays(n), codec.CODEC_RAW)
+    assert len(raw) == codec.payload_size(n, 33)
+    assert len(raw) / n < 813  # 812 bytes + 1 bit per person-frame for 33 joints
+    assert len(codec.encode(arrays(n), codec.CODEC_ZLIB)) < len(raw)
+
+
+def test_no_pickle_and_bad_payloads_are_refused():
+    payload = codec.encode(arrays(10), codec.CODEC_RAW)
+    assert not payload.startswith(b"\x80")  # not a pickle stream
+    with pytest.raises(ValueError, match="expected"):
+        codec.decode(payload[:-5], codec.CODEC_RAW, 10, 33)
+    with pytest.raises(ValueError, match="unknown"):
+        codec.decode(payload, "pickle", 10, 33)
+
+
+def test_wrong_shapes_name_the_array():
+    a = arrays(5)
+    a.boxes = a.boxes[:, :3]
+    with pytest.raises(ValueError, match="boxes"):
+        codec.encode(a)
