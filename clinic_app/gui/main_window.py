@@ -49,6 +49,9 @@ class MainWindow(QMainWindow):
         super().__init__()
         self.db = db
         self.settings = settings or st.load_settings()
+        #: options for every processing job on top of the settings' (tests, benchmarks:
+        #: e.g. {"max_frames": 40, "chunk_frames": 10})
+        self.extra_processing_options: dict[str, Any] = {}
         self.setWindowTitle("Clinic app \u2014 motion assessment")
         self.tabs = QTabWidget()
         self.setCentralWidget(self.tabs)
@@ -95,6 +98,7 @@ class MainWindow(QMainWindow):
         opts: dict[str, Any] = {"placement": s.default_placement}
         if s.max_long_side_px:
             opts["max_long_side"] = s.max_long_side_px
+        opts.update(self.extra_processing_options)
         return opts
 
     def refresh_all(self) -> None:

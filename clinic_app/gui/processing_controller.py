@@ -64,10 +64,26 @@ class ProcessingController(QObject):
 
     # --- the job ----------------------------------------------------------------------------
     def _process(self, recording_id: int, task: TaskContext) -> Any:
-        """Runs on the worker thread: the service with the options it accepts."""
+        """Runs on the worker thread: the service with the options it accepts.
+
+        Options named like fields of the service's ProcessingOptions (max_long_side,
+        max_frames, ...) travel in one; the rest as keyword arguments. The same options give
+        the same run parameters, which is what lets the service resume a cancelled run.
+        """
+        import dataclasses
+
         process = _service_process()
         accepted = inspect.signature(process).parameters
-        kwargs = {k: v for k, v in self._options().items() if k in accepted and v is not None}
+        given = {k: v for k, v in self._options().items() if v is not None}
+        kwargs = {k: v for k, v in given.items() if k in accepted and k != "options"}
+        from clinic_app.services import processing as svc
+
+        opts_cls = getattr(svc, "ProcessingOptions", None)
+        if opts_cls is not None and "options" in accepted:
+            names = {f.name for f in dataclasses.fields(opts_cls)}
+            packed = {k: v for k, v in given.items() if k in names and k not in kwargs}
+            if packed:
+                kwargs["options"] = opts_cls(**packed)
         return process(self.db, recording_id, task=task, **kwargs)
 
     def _frame_count(self, recording_id: int) -> int:

@@ -1,0 +1,152 @@
+"""Processing through the GUI's worker with the real bundled model, then review.
+
+A real recording (Pose2Sim's two-person clip) processed at 640 px for its first 40 frames keeps
+the test to seconds; everything else is the real pipeline on a real SQLite database.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+
+import numpy as np
+import pytest
+
+from clinic_app.domain.processing import RunStatus
+from clinic_app.services import records
+from tests.conftest import shared_file
+from tests.gui.conftest import screenshot
+
+pytestmark = pytest.mark.slow
+
+FRAMES = 40
+OPTIONS = {"max_long_side": 640, "max_frames": FRAMES, "chunk_frames": 10}
+
+
+def _prepare(window, video):
+    p = window.patients
+    p.create_patient("C017", "child", "2019-04")
+    p.add_height(dt.date(2026, 1, 5), 1.14)
+    p.create_patient("T02", "therapist")
+    p.add_height(dt.date(2026, 1, 5), 1.71)
+    s = window.sessions
+    s.select_child("C017")
+    s.create_session("T02", dt.date(2026, 2, 2), "imitation game")
+    rec = s.import_recording(str(video))
+    window.extra_processing_options = dict(OPTIONS)
+    return rec
+
+
+def _series(db, run_id):
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    return sorted(SkeletonRepository(db).load_run_series(run_id), key=lambda s: s.track_id)
+
+
+def test_process_in_worker_then_review_and_correct_role(window, qtbot, database):
+    video = shared_file("pose2sim/multi_cam01.mp4")
+    rec = _prepare(window, video)
+    q = window.processing.queue
+    progress = []
+    q.job_progress.connect(progress.append)
+    with qtbot.waitSignal(q.job_succeeded, timeout=120_000) as done:
+        window.sessions_view.process_button.click()  # the page's own button
+        assert window.tabs.currentWidget() is window.processing_view
+        qtbot.waitUntil(lambda: len(progress) >= 2, timeout=60_000)
+        screenshot(window.processing_view, "processing")
+    rid, run = done.args
+    assert rid == rec.id and run.status is RunStatus.DONE and run.frames_done == FRAMES
+    fractions = [p.fraction for p in progress]
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0
+    assert progress[-1].frames_done == FRAMES and progress[-1].frame_count == FRAMES
+    assert any(p.fps for p in progress)
+    assert "done" in window.processing_view.history.item(0).text()
+    assert window.sessions_view.recordings.item(0, 4).text() == "done"
+
+    window.open_review(records.get_recording(database, rec.id))
+    assert window.tabs.currentWidget() is window.review_view
+    review = window.review
+    assert review.run_id == run.id and len(review.series) >= 2
+    review.show_frame(10)
+    overlays = window.review_view.video.overlays()
+    assert len(overlays) >= 2
+    assert len(window.review_view.view3d.people()) == len(overlays)
+    codes = window.review_view.timeline.coverage_codes()
+    assert codes.shape[0] >= FRAMES and (codes[:FRAMES] > 0).all()
+    review.step(1)
+    assert review.current == 11
+    screenshot(window.review_view, "review")
+    screenshot(window.review_view.view3d, "3d_free")
+    screenshot(window.review_view.top_view, "3d_top")
+
+    # click the first skeleton's box centre; the menu's choice stores a manual override
+    target = overlays[0]
+    centre = window.review_view.video.to_widget(target.box_xyxy.reshape(2, 2)).mean(0)
+    from PySide6.QtCore import QPointF
+
+    assert window.review_view.video.track_at(QPointF(*centre)) is not None
+    other = "therapist" if target.role == "child" else "child"
+    review.set_role(target.track_id, other)
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    info = {t.track_id: t for t in SkeletonRepository(database).tracks(run.id)}
+    assert info[target.track_id].manual_role == other and info[target.track_id].role == other
+    review.reload()
+    assert {s.track_id: s.role for s in review.series}[target.track_id] == other
+
+    # playback advances the frame by the event loop's timer
+    review.show_frame(0)
+    review.play()
+    qtbot.waitUntil(lambda: review.current >= 3, timeout=5000)
+    review.stop()
+
+
+def test_cancel_then_resume_after_restart_gives_the_same_series(window, qtbot, database, tmp_path):
+    from clinic_app.gui.main_window import MainWindow
+    from clinic_app.persistence.database import open_database
+    from clinic_app.services.processing import ProcessingOptions, process_recording
+
+    video = shared_file("pose2sim/multi_cam01.mp4")
+    rec = _prepare(window, video)
+    q = window.processing.queue
+    q.job_progress.connect(lambda p: window.processing_view.cancel_button.click() if p.fraction >= 0.3 else None)
+    with qtbot.waitSignal(q.job_cancelled, timeout=120_000):
+        window.processing.enqueue(rec.id)
+    qtbot.waitUntil(lambda: not q.is_busy(), timeout=30_000)
+    from clinic_app.persistence.repositories import RunRepository
+
+    (cancelled,) = RunRepository(database).runs_for_recording(rec.id)
+    assert cancelled.status is RunStatus.CANCELLED and 0 < cancelled.frames_done < FRAMES
+    window.close()
+
+    # the application is opened again: the interrupted run is found and resumed
+    again = MainWindow(database)
+    qtbot.addWidget(again)
+    again.extra_processing_options = dict(OPTIONS)
+    assert again.processing.interrupted_recordings() == [rec.id]
+    with qtbot.waitSignal(again.processing.queue.job_succeeded, timeout=120_000) as done:
+        assert again.processing.resume_interrupted() == [rec.id]
+    run = done.args[1]
+    assert run.id == cancelled.id and run.frames_done == FRAMES
+
+    # the same recording processed without a cancel, in another database
+    other = open_database(tmp_path / "uninterrupted.sqlite3")
+    try:
+        records.register_patient(other, "C017", "child", birth_year_month="2019-04")
+        records.add_height(other, "C017", dt.date(2026, 1, 5), 1.14)
+        records.register_patient(other, "T02", "therapist")
+        records.add_height(other, "T02", dt.date(2026, 1, 5), 1.71)
+        sess = records.create_session(other, "C017", "T02", dt.date(2026, 2, 2), "imitation game")
+        rec2 = records.import_recording(other, sess.id, video)
+        ref_run = process_recording(other, rec2.id, options=ProcessingOptions(max_long_side=640, max_frames=FRAMES),
+                                    chunk_frames=10)
+        ref = _series(other, ref_run.id)
+    finally:
+        other.dispose()
+    got = _series(database, run.id)
+    assert [(s.track_id, s.role) for s in got] == [(s.track_id, s.role) for s in ref]
+    for a, b in zip(got, ref, strict=True):
+        np.testing.assert_array_equal(a.frames, b.frames)
+        np.testing.assert_array_equal(a.valid, b.valid)
+        np.testing.assert_allclose(a.joints_3d, b.joints_3d, atol=1e-5, equal_nan=True)
+        np.testing.assert_allclose(a.keypoints_2d, b.keypoints_2d, atol=1e-3, equal_nan=True)
+    again.processing.queue.wait()
