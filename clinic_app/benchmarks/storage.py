@@ -17,8 +17,7 @@ import datetime as dt
 import tempfile
 import time
 from pathlib import Path
-
-import numpy as np
+from typing import Any
 
 DESCRIPTION = "skeleton storage: person-frames written/s, series read time, bytes per person-frame"
 
@@ -43,6 +42,8 @@ class _Motion:
     """Smooth synthetic joint paths for one person (metres / px), deterministic per seed."""
 
     def __init__(self, joints: int, seed: int) -> None:
+        import numpy as np
+
         rng = np.random.default_rng(seed)
         self.rng = rng
         self.base = rng.normal(0, 0.3, size=(joints, 3)).astype(np.float32)
@@ -51,7 +52,9 @@ class _Motion:
         self.phase = rng.uniform(0, 2 * np.pi, size=(joints, 3)).astype(np.float32)
         self.joints = joints
 
-    def chunk(self, start: int, stop: int, fps: float) -> dict[str, np.ndarray]:
+    def chunk(self, start: int, stop: int, fps: float) -> dict[str, Any]:
+        import numpy as np
+
         n = stop - start
         t = (np.arange(start, stop, dtype=np.float32) / fps)[:, None, None]
         joints = self.base + 0.15 * np.sin(self.freq * t + self.phase)

@@ -1,0 +1,60 @@
+"""The layering rules, executable: import-linter's contracts and a fast, light `--help`."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from tests.conftest import REPO_ROOT
+
+#: Modules that `clinic-app --help` must not load (seconds to import, or a GUI/GPU stack).
+#: numpy and SQLAlchemy are allowed: the domain's dataclasses hold numpy arrays.
+HEAVY = ("torch", "open3d", "PySide6", "shiboken6", "cv2", "matplotlib", "reportlab", "scipy",
+         "ai_edge_litert")
+
+
+def test_import_linter_contracts_are_kept():
+    """The contracts in pyproject.toml (Qt only in gui, SQL only in persistence, ...)."""
+    from importlinter.cli import lint_imports
+
+    code = lint_imports(config_filename=str(REPO_ROOT / "pyproject.toml"), no_cache=True,
+                        no_logo=True)
+    assert code == 0, "an import-linter contract is broken; run `lint-imports` to see which"
+
+
+def _modules_loaded_by(argv: list[str]) -> set[str]:
+    probe = (
+        "import sys, json, contextlib, io\n"
+        "from clinic_app.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    try:\n"
+        f"        main({argv!r})\n"
+        "    except SystemExit:\n"
+        "        pass\n"
+        "print(json.dumps(sorted(sys.modules)))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         cwd=REPO_ROOT, timeout=120, check=True).stdout
+    return set(json.loads(out.strip().splitlines()[-1]))
+
+
+def test_help_imports_no_heavy_module():
+    loaded = _modules_loaded_by(["--help"])
+    heavy = sorted(m for m in loaded if m.split(".")[0] in HEAVY)
+    assert not heavy, f"`clinic-app --help` imports {heavy[:10]}"
+    assert "clinic_app.cli.patients" in loaded  # the probe really built the parser
+
+
+def test_record_commands_load_no_gui_or_model_stack(tmp_path):
+    loaded = _modules_loaded_by(["--db", str(tmp_path / "c.sqlite3"), "patients", "list"])
+    assert "sqlalchemy" in loaded  # it did open the database
+    heavy = sorted(m for m in loaded if m.split(".")[0] in ("torch", "open3d", "PySide6", "cv2"))
+    assert not heavy, f"`clinic-app patients list` imports {heavy[:10]}"
+
+
+def test_console_script_help_runs():
+    exe = REPO_ROOT / ".venv" / "bin" / "clinic-app"
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "clinic_app"]
+    result = subprocess.run([*cmd, "--help"], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0 and "patients" in result.stdout and "db" in result.stdout
