@@ -97,16 +97,25 @@ def translation_from_weak_perspective(
     image_size: tuple[int, int],
     focal_px: np.ndarray | float,
     mu: float = 2.0,
+    *,
+    lateral_focal_px: np.ndarray | float | None = None,
 ) -> np.ndarray:
-    """Eq. 1: (..., 3) cam (s, x, y) and (..., 4) boxes -> (..., 3) root translation, metres."""
+    """Eq. 1: (..., 3) cam (s, x, y) and (..., 4) boxes -> (..., 3) root translation, metres.
+
+    `lateral_focal_px` (beyond the paper): divide the image offsets by this focal length (the
+    camera's own) instead of `focal_px`. Eq. 1 as written divides them by the personalised f
+    too, which moves a child sideways and vertically by f_camera / f_child; the depth (eq. 2)
+    is unchanged.
+    """
     cam = np.asarray(cam, dtype=np.float64)
     w, h = float(image_size[0]), float(image_size[1])
     alpha = box_size_px(box_xyxy)
     centre = box_centre_px(box_xyxy)
     f = np.asarray(focal_px, dtype=np.float64)
     d = depth_from_weak_perspective(cam[..., 0], alpha, f, mu)
-    tx = d * (cam[..., 1] * alpha / 2 + centre[..., 0] - w / 2) / f
-    ty = d * (cam[..., 2] * alpha / 2 + centre[..., 1] - h / 2) / f
+    f_lat = f if lateral_focal_px is None else np.asarray(lateral_focal_px, dtype=np.float64)
+    tx = d * (cam[..., 1] * alpha / 2 + centre[..., 0] - w / 2) / f_lat
+    ty = d * (cam[..., 2] * alpha / 2 + centre[..., 1] - h / 2) / f_lat
     return np.stack([tx, ty, d], axis=-1)
 
 
@@ -219,6 +228,7 @@ class CrmhPlacer:
     focal_px: float
     mu: float = 2.0
     name: str = PlacementMethod.CRMH.value
+    lateral_focal_px: float | None = None
 
     def focal_for(
         self, people: Sequence[PersonFrame], heights_m: Sequence[float | None]
@@ -242,7 +252,7 @@ class CrmhPlacer:
             return np.zeros((0, 3))
         return translation_from_weak_perspective(
             _stack(people, "cam", 3), _stack(people, "box_xyxy", 4), image_size,
-            self.focal_for(people, heights_m), self.mu,
+            self.focal_for(people, heights_m), self.mu, lateral_focal_px=self.lateral_focal_px,
         )  # fmt: skip
 
 
@@ -356,8 +366,14 @@ def make_placer(
     intrinsics: CameraIntrinsics | None = None,
     mu: float = 2.0,
     stature_ratio: float | None = None,
+    lateral_focal_px: float | None = None,
 ) -> Placer:
-    """The placer for `method`; InvalidInput with a clear sentence for a bad configuration."""
+    """The placer for `method`; InvalidInput with a clear sentence for a bad configuration.
+
+    stature_ratio: metric-height's stature / bone-chain ratio (default: the convention's).
+    lateral_focal_px: crmh-p only, beyond the paper: the camera's own focal length for the
+    sideways/vertical part of eq. 1 (see translation_from_weak_perspective).
+    """
     try:
         m = PlacementMethod(str(method))
     except ValueError:
@@ -380,7 +396,14 @@ def make_placer(
                 "CRMH-p placement needs a focal model; fit one from calibration frames or use "
                 "the paper's model."
             )
-        return CrmhPPlacer(focal_px=float(focal_px or 0.0), mu=mu, focal_model=focal_model)
+        if lateral_focal_px is not None and not lateral_focal_px > 0:
+            raise InvalidInput(
+                "The camera's focal length for crmh-p must be a positive number of pixels."
+            )
+        return CrmhPPlacer(
+            focal_px=float(focal_px or 0.0), mu=mu, focal_model=focal_model,
+            lateral_focal_px=lateral_focal_px,
+        )  # fmt: skip
     if intrinsics is None:
         raise InvalidInput(
             "Metric-height placement needs the camera's intrinsics; calibrate the camera "

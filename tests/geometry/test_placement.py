@@ -196,3 +196,18 @@ def test_bad_heights_are_refused() -> None:
         placer.place([person], [170.0], (640, 480))
     with pytest.raises(InvalidInput, match="one height"):
         placer.place([person], [], (640, 480))
+
+
+def test_crmh_p_with_the_cameras_focal_for_the_lateral_offsets() -> None:
+    child, adult_model = _scaled(1.05), _scaled(1.70)
+    t = np.array([0.2, 0.3, 2.2])
+    person = weak_perspective_person(child, t, K_640, joints_model=adult_model)
+    f_child = K_640.fx * 1.05 / 1.70
+    model = FocalModel(None, "linear", K_640.fx / 1.70, 0.0)
+    got = make_placer("crmh-p", focal_model=model, lateral_focal_px=K_640.fx).place(
+        [person], [1.05], (640, 480)
+    )[0]
+    np.testing.assert_allclose(got, t, rtol=0.05)
+    assert model.focal_px(1.05) == pytest.approx(f_child)
+    with pytest.raises(InvalidInput, match="positive"):
+        make_placer("crmh-p", focal_model=model, lateral_focal_px=0.0)

@@ -1,0 +1,38 @@
+"""The placement benchmark's simulation on the real CMU clip, on a few frames (the paper's claim)."""
+
+from __future__ import annotations
+
+import argparse
+
+import pytest
+
+from clinic_app.benchmarks import placement as bench
+from tests.conftest import shared_file
+
+
+def test_one_focal_pushes_children_back_and_the_height_methods_do_not() -> None:
+    clip = shared_file("cmu_bvh/131_01.bvh")
+    b = bench.measure(clip, stride=100, heights_m=(1.05, 1.75), depths_m=(2.2,))
+    assert not b.fit.inliers[-1]  # the mislabelled calibration sample is rejected
+    assert b.fit.r2 > 0.99
+    child = {m: b.results[(m, 1.05, 2.2)] for m in bench.METHODS}
+    adult = {m: b.results[(m, 1.75, 2.2)] for m in bench.METHODS}
+    assert child["crmh"][1] > 1.0  # one f: a 1.05 m child lands more than a metre too far
+    assert abs(child["crmh-p"][1]) < 0.15  # f(height) puts it back at the right depth
+    assert child["crmh-p+lat"][2] < child["crmh-p"][2]  # lateral offsets with the camera's f
+    assert child["metric-height"][0] < 0.15
+    assert adult["crmh"][0] < 0.15 and adult["metric-height"][0] < 0.1
+
+
+def test_cli_entry_prints_the_table(capsys: pytest.CaptureFixture[str]) -> None:
+    clip = shared_file("cmu_bvh/131_01.bvh")
+    parser = argparse.ArgumentParser()
+    bench.add_arguments(parser)
+    args = parser.parse_args(["--bvh", str(clip), "--stride", "200"])
+    assert bench.run(args) == 0
+    out = capsys.readouterr().out
+    assert (
+        "zone (1.9-2.5)" in out and "metric-height" in out and "mislabelled sample rejected" in out
+    )
+    missing = parser.parse_args(["--bvh", "/nonexistent/clip.bvh"])
+    assert bench.run(missing) == 2
