@@ -433,6 +433,8 @@ _register(
         CMU31,
         _parent_bones(_CMU_PARENTS),
         {**_BASE_COMMON, "head": ("Head",)},
+        # fitted on 131_01.bvh's rest pose: head end site to toe 1.3697 m, bone chain 1.3036 m
+        stature_ratio=1.0507,
         description="CMU mocap BVH skeleton (31 joints)",
     )
 )
