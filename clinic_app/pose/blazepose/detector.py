@@ -102,7 +102,7 @@ class PoseDetector:
         self._interpreter.invoke()
         raw = self._interpreter.get_tensor(self._boxes_out)[0]
         logits = self._interpreter.get_tensor(self._scores_out)[0, :, 0]
-        scores = 1.0 / (1.0 + np.exp(-np.clip(logits, -SCORE_CLIP, SCORE_CLIP)))
+        scores = 1.0 / (1.0 + np.exp(-np.clip(logits.astype(np.float64), -SCORE_CLIP, SCORE_CLIP)))
         keep = np.flatnonzero(scores >= self.min_score)
         if keep.size == 0:
             return np.zeros(0, np.float64), np.zeros((0, 12), np.float64)

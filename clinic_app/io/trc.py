@@ -1,0 +1,91 @@
+"""TRC marker/keypoint files (OpenSim, Pose2Sim): named 3D points per frame.
+
+Layout: a PathFileType line, a header-name line and its values (DataRate, NumFrames,
+NumMarkers, Units, ...), a line with Frame#, Time and one name per marker (each followed by two
+empty cells), a line of X1 Y1 Z1 ... labels, then one tab-separated row per frame. Empty cells
+are missing points (NaN). Coordinates are converted to metres from the stated Units; axes are
+the file's own (Pose2Sim writes Y up), so callers map them to a camera's world themselves.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from clinic_app.domain.errors import InvalidInput
+
+_UNIT_TO_M = {"m": 1.0, "mm": 1e-3, "cm": 1e-2}
+
+
+@dataclass(frozen=True)
+class TrcData:
+    """markers: names in column order; points (N, M, 3) metres, NaN where missing."""
+
+    markers: tuple[str, ...]
+    frame_numbers: np.ndarray  # (N,) int as written in the file
+    times_s: np.ndarray  # (N,)
+    points: np.ndarray  # (N, M, 3)
+    rate_hz: float
+    units: str
+
+    def marker(self, name: str) -> np.ndarray:
+        """(N, 3) metres of one marker by name."""
+        try:
+            return self.points[:, self.markers.index(name)]
+        except ValueError:
+            raise InvalidInput(
+                f"The TRC file has no marker {name!r}; it has: {', '.join(self.markers)}."
+            ) from None
+
+
+def read_trc(path: str | os.PathLike[str]) -> TrcData:
+    """Read a TRC file, or InvalidInput saying what in it is wrong."""
+    p = Path(path)
+    try:
+        lines = p.read_text(encoding="utf-8", errors="replace").splitlines()
+    except OSError as exc:
+        raise InvalidInput(f"The TRC file {p} cannot be read: {exc.strerror}.") from exc
+    if len(lines) < 5 or not lines[0].startswith("PathFileType"):
+        raise InvalidInput(f"{p.name} is not a TRC file (it should start with 'PathFileType').")
+    keys = lines[1].split("\t")
+    values = lines[2].split("\t")
+    header = dict(zip((k.strip() for k in keys), (v.strip() for v in values), strict=False))
+    try:
+        rate = float(header.get("DataRate") or header["CameraRate"])
+        n_markers = int(header["NumMarkers"])
+    except (KeyError, ValueError) as exc:
+        raise InvalidInput(f"{p.name}: the TRC header lacks a usable DataRate or NumMarkers.") from exc
+    units = header.get("Units", "m").strip() or "m"
+    if units not in _UNIT_TO_M:
+        raise InvalidInput(f"{p.name}: unknown TRC units {units!r} (expected m, cm or mm).")
+    names = [c.strip() for c in lines[3].split("\t")[2:] if c.strip()]
+    if len(names) != n_markers:
+        raise InvalidInput(
+            f"{p.name}: the header states {n_markers} markers but names {len(names)}."
+        )
+    rows = []
+    for number, line in enumerate(lines[5:], start=6):
+        if not line.strip():
+            continue
+        cells = line.split("\t")
+        if len(cells) < 2 + 3 * n_markers:
+            cells += [""] * (2 + 3 * n_markers - len(cells))
+        try:
+            rows.append([float(c) if c.strip() else np.nan for c in cells[: 2 + 3 * n_markers]])
+        except ValueError as exc:
+            raise InvalidInput(f"{p.name}, line {number}: a value is not a number.") from exc
+    if not rows:
+        raise InvalidInput(f"{p.name} holds no frames.")
+    table = np.asarray(rows, dtype=np.float64)
+    points = table[:, 2:].reshape(len(rows), n_markers, 3) * _UNIT_TO_M[units]
+    return TrcData(
+        markers=tuple(names),
+        frame_numbers=table[:, 0].astype(np.int64),
+        times_s=table[:, 1],
+        points=points,
+        rate_hz=rate,
+        units=units,
+    )
