@@ -12,6 +12,8 @@ known height.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from clinic_app.domain.errors import FittingError
@@ -43,7 +45,8 @@ def bone_chain_length_m(joints_3d: np.ndarray, convention: str | JointConvention
         ],
         axis=-1,
     )
-    with np.errstate(invalid="ignore"), _quiet_nanmean():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows give NaN, as meant
         leg = np.nanmean(legs, axis=-1)
     return leg + _dist(common, "pelvis", "neck") + _dist(common, "neck", "head")
 
@@ -72,17 +75,3 @@ def fit_stature_ratio(
             "The stature ratio cannot be fitted: no frame has both legs, hips, shoulders and head."
         )
     return float(np.median(heights[ok] / chain[ok]))
-
-
-class _quiet_nanmean:
-    """Silence numpy's 'Mean of empty slice' for all-NaN rows (the result is NaN, as meant)."""
-
-    def __enter__(self) -> None:
-        import warnings
-
-        self._ctx = warnings.catch_warnings()
-        self._ctx.__enter__()
-        warnings.simplefilter("ignore", category=RuntimeWarning)
-
-    def __exit__(self, *exc: object) -> None:
-        self._ctx.__exit__(*exc)

@@ -164,7 +164,7 @@ def skeleton_silhouette(
     conv = get_convention(convention)
     kp = np.asarray(keypoints_px, dtype=np.float64)
     w, h = int(image_size[0]), int(image_size[1])
-    ok = np.isfinite(kp).all(-1)
+    ok: np.ndarray = np.asarray(np.isfinite(kp).all(-1))
     if confidences is not None:
         ok &= np.asarray(confidences) > min_confidence
     mask = np.zeros((h, w), dtype=np.uint8)
@@ -176,7 +176,7 @@ def skeleton_silhouette(
             cv2.line(mask, pa, pb, 1, thickness=1, lineType=cv2.LINE_8)
     if r > 0:
         kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1))
-        mask = cv2.dilate(mask, kernel)
+        return np.asarray(cv2.dilate(mask, kernel), dtype=bool)
     return mask.astype(bool)
 
 
