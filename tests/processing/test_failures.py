@@ -1,0 +1,120 @@
+"""Bad recordings end their run as failed with one sentence; other runs are left as they were.
+Also: a whole session processed in turn, and the CSV export of a run."""
+
+from __future__ import annotations
+
+import csv
+import shutil
+
+import cv2
+import numpy as np
+import pytest
+
+from clinic_app.domain.errors import NotFound, RecordingError
+from clinic_app.domain.processing import RunStatus
+from clinic_app.persistence.repositories import RunRepository
+from clinic_app.services.export import HEADER, export_run_csv
+from clinic_app.services.processing import process_recording, process_session
+from tests.conftest import shared_file
+from tests.processing.helpers import add_recording, add_session, options, stored_arrays
+
+pytestmark = pytest.mark.slow
+VIDEO = "pose2sim/multi_cam01.mp4"
+
+
+def _truncated_avi(tmp_path, frames: int = 30):
+    """The clip's first frames as MJPG .avi (its header states the count), cut to 60 %."""
+    cap = cv2.VideoCapture(str(shared_file(VIDEO)))
+    full = tmp_path / "whole.avi"
+    writer = cv2.VideoWriter(str(full), cv2.VideoWriter_fourcc(*"MJPG"), 60.0, (204, 360))
+    for _ in range(frames):
+        ok, frame = cap.read()
+        assert ok
+        writer.write(cv2.resize(frame, (204, 360)))
+    writer.release()
+    cap.release()
+    data = full.read_bytes()
+    cut = tmp_path / "truncated.avi"
+    cut.write_bytes(data[: int(len(data) * 0.6)])
+    return cut
+
+
+@pytest.fixture
+def done_run(database):
+    """A finished short run of another session, to check that failures leave it alone."""
+    rec = add_recording(database, add_session(database, child="C900", therapist="T900"),
+                        shared_file(VIDEO))
+    run = process_recording(database, rec.id, options=options(max_frames=6), chunk_frames=3)
+    return run, stored_arrays(database, run.id)
+
+
+def _assert_untouched(database, done) -> None:
+    run, arrays = done
+    again = RunRepository(database).get_run(run.id)
+    assert again.status is RunStatus.DONE and again.frames_done == run.frames_done
+    after = stored_arrays(database, run.id)
+    assert after.keys() == arrays.keys()
+    for key in arrays:
+        for name in arrays[key]:
+            np.testing.assert_array_equal(after[key][name], arrays[key][name])
+
+
+def test_truncated_video_fails_the_run_with_one_sentence(database, done_run, tmp_path) -> None:
+    rec = add_recording(database, add_session(database), _truncated_avi(tmp_path))
+    with pytest.raises(RecordingError) as info:
+        process_recording(database, rec.id, options=options(), chunk_frames=5)
+    message = info.value.user_message
+    assert "truncated" in message and message.endswith(".") and "\n" not in message
+    run = RunRepository(database).runs_for_recording(rec.id)[-1]
+    assert run.status is RunStatus.FAILED and run.error == message
+    assert 0 < run.frames_done < 30  # what was read before the damage is kept, in whole chunks
+    assert run.frames_done % 5 == 0
+    _assert_untouched(database, done_run)
+
+
+def test_text_file_renamed_mp4_fails_the_run_cleanly(database, done_run, tmp_path) -> None:
+    copy = tmp_path / "session.mp4"
+    shutil.copyfile(shared_file("pose2sim/single_cam01.mp4"), copy)
+    rec = add_recording(database, add_session(database), copy)
+    copy.write_text("These are the therapist's notes, saved under the video's name.\n")
+    with pytest.raises(RecordingError) as info:
+        process_recording(database, rec.id, options=options())
+    assert "not a video" in info.value.user_message
+    run = RunRepository(database).runs_for_recording(rec.id)[-1]
+    assert run.status is RunStatus.FAILED and run.error == info.value.user_message
+    assert run.frames_done == 0
+    _assert_untouched(database, done_run)
+
+
+def test_a_session_goes_on_past_a_bad_recording(database, tmp_path) -> None:
+    sid = add_session(database)
+    bad = add_recording(database, sid, _truncated_avi(tmp_path, frames=20))
+    good = add_recording(database, sid, shared_file(VIDEO))
+    failures = []
+    runs = process_session(database, sid, options=options(max_frames=15), chunk_frames=5,
+                           on_failure=lambda rid, exc: failures.append(rid))
+    assert failures == [bad.id]
+    by_rec = {r.recording_id: r for r in runs}
+    assert by_rec[bad.id].status is RunStatus.FAILED
+    assert by_rec[good.id].status is RunStatus.DONE and by_rec[good.id].frames_done == 15
+
+
+def test_export_writes_every_valid_joint(database, done_run, tmp_path) -> None:
+    run, arrays = done_run
+    out = tmp_path / "skeletons.csv"
+    rows = export_run_csv(database, run.id, out)
+    with out.open(newline="") as fh:
+        table = list(csv.reader(fh))
+    assert tuple(table[0]) == HEADER and len(table) - 1 == rows
+    raw = {k[0]: v for k, v in arrays.items() if not k[1]}
+    assert rows == sum(int(a["valid"].sum()) for a in raw.values()) * 33
+    first = table[1]
+    track = int(first[2])
+    assert int(first[0]) == int(raw[track]["frames"][0])
+    assert float(first[5]) == pytest.approx(float(raw[track]["joints_3d"][0, 0, 0]), abs=1e-5)
+    assert first[4] == "nose" and first[3] == str(raw[track]["role"])
+    filtered_rows = export_run_csv(database, run.id, tmp_path / "f.csv", filtered=True)
+    assert filtered_rows >= rows
+    with pytest.raises(NotFound):
+        export_run_csv(database, 9999, tmp_path / "none.csv")
+    assert not (tmp_path / "none.csv").exists()
