@@ -62,13 +62,24 @@ def _pg_drop_schema(base_url: str, schema: str) -> None:
     admin.dispose()
 
 
+@pytest.fixture(scope="session")
+def _sqlite_template(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One SQLite file migrated to head per test run; each test gets its own copy (fast)."""
+    from clinic_app.persistence.database import open_database
+
+    path = tmp_path_factory.mktemp("clinic_template") / "template.sqlite3"
+    db = open_database(path)
+    db.dispose()  # the last connection folds the WAL into the file
+    return path
+
+
 @pytest.fixture
-def database(tmp_path: Path):
+def database(tmp_path: Path, request: pytest.FixtureRequest):
     """A fresh clinic database migrated to head (clinic_app.persistence.database.Database).
 
-    A SQLite file in tmp_path; where CLINIC_TEST_PG_URL is set (e.g.
-    postgresql+psycopg://clinic:clinic@127.0.0.1:5432/clinic_test), a fresh schema on that
-    PostgreSQL server instead, dropped after the test.
+    A SQLite file in tmp_path (a copy of one file migrated once per run); where
+    CLINIC_TEST_PG_URL is set (e.g. postgresql+psycopg://clinic:clinic@127.0.0.1:5432/clinic_test),
+    a fresh schema on that PostgreSQL server instead, dropped after the test.
     """
     pg_url = os.environ.get("CLINIC_TEST_PG_URL")
     if pg_url:
@@ -82,9 +93,13 @@ def database(tmp_path: Path):
             db.dispose()
             _pg_drop_schema(pg_url, schema)
         return
+    import shutil
+
     from clinic_app.persistence.database import open_database
 
-    db = open_database(tmp_path / "clinic.sqlite3")
+    path = tmp_path / "clinic.sqlite3"
+    shutil.copyfile(request.getfixturevalue("_sqlite_template"), path)
+    db = open_database(path)  # already at head: only checks the revision
     try:
         yield db
     finally:
