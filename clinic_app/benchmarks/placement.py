@@ -152,6 +152,7 @@ class PlacementBench:
     results: dict[tuple[str, float, float], tuple[float, float, float, int]] = field(
         default_factory=dict
     )
+    place_ms: dict[str, float] = field(default_factory=dict)  # one frame, two people
 
 
 METHODS = ("crmh", "crmh-p", "crmh-p+lat", "metric-height")
@@ -219,6 +220,12 @@ def measure(
         regressor_stature_m=float(np.median(estimate_stature_m(model_rel, "cmu31", ratio=ratio))),
     )  # fmt: skip
     pelvis = COMMON_JOINTS.index("pelvis")
+    pair, _ = _people(model_rel[:2], model_rel[:2], 2.2, k, noise_px, rng)
+    for name, placer in placers.items():
+        t0 = time.perf_counter()
+        for _ in range(300):
+            placer.place(pair, [1.05, 1.75], size)
+        bench.place_ms[name] = (time.perf_counter() - t0) / 300 * 1e3
     for height in heights_m:
         true_rel = _body(motion, frames, height, proportions=True)
         for depth in depths_m:
@@ -281,6 +288,9 @@ def run(args: argparse.Namespace) -> int:
     print()
     _table(b, list(RANGES), "range")
     print()
+    print("time to place one frame of two people (mean of 300 calls):")
+    for name, ms in b.place_ms.items():
+        print(f"  {name:>13}: {ms:.3f} ms")
     print(f"elapsed {time.perf_counter() - started:.1f} s")
     return 0
 

@@ -13,6 +13,7 @@ Joint arrays are (..., J, D) with any D (2 for pixels, 3 for metres); missing jo
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -125,6 +126,16 @@ class JointConvention:
             idx = [self.index(s) for s in sources]
             mat[row, idx] = 1.0 / len(idx)
         return mat
+
+    @cache  # noqa: B019 - conventions are module-level singletons
+    def common_gather(self) -> np.ndarray:
+        """(Jc, k) source indices per common joint, each row's sources tiled to a common length
+        k (the lcm of the counts), so that a plain mean over axis 1 is each row's mean."""
+        rows = [
+            [self.index(s) for s in self.common.get(cname, (cname,))] for cname in COMMON_JOINTS
+        ]
+        k = math.lcm(*(len(r) for r in rows))
+        return np.array([r * (k // len(r)) for r in rows], dtype=np.intp)
 
     def __hash__(self) -> int:
         return hash(self.name)
@@ -488,13 +499,9 @@ def to_common(joints: np.ndarray, src: str | JointConvention) -> np.ndarray:
             f"A {conv.name} skeleton has {conv.num_joints} joints, but this one has "
             f"{joints.shape[-2]}.",
         )
-    mat = conv.common_matrix()
-    # NaN-propagating weighted sum: einsum would turn NaN*0 into NaN for every row.
-    out = np.empty(joints.shape[:-2] + (mat.shape[0], joints.shape[-1]))
-    for row in range(mat.shape[0]):
-        idx = np.flatnonzero(mat[row])
-        out[..., row, :] = joints[..., idx, :].mean(axis=-2)
-    return out
+    gather = conv.common_gather()
+    # NaN-propagating mean over each row's (tiled) sources: a NaN source gives a NaN joint
+    return joints[..., gather, :].mean(axis=-2)
 
 
 def map_joints(

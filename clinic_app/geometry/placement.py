@@ -212,6 +212,18 @@ def _stack(people: Sequence[PersonFrame], attr: str, width: int) -> np.ndarray:
     return np.stack([np.asarray(getattr(p, attr), dtype=np.float64) for p in people])
 
 
+def _same_shape_groups(people: Sequence[PersonFrame]) -> list[np.ndarray]:
+    """Indices of people sharing a convention and joint count (placed together, vectorised)."""
+    groups: dict[tuple[str, int], list[int]] = {}
+    for i, p in enumerate(people):
+        groups.setdefault((p.convention, int(np.shape(p.joints_3d)[0])), []).append(i)
+    return [np.array(g, dtype=np.intp) for g in groups.values()]
+
+
+def _stack_group(people: Sequence[PersonFrame], group: np.ndarray, attr: str) -> np.ndarray:
+    return np.stack([np.asarray(getattr(people[i], attr), dtype=np.float64) for i in group])
+
+
 def _own_stature(person: PersonFrame) -> float:
     """The stature the regressor gave this body (its own scale), or an adult's when unknown."""
     try:
@@ -292,14 +304,15 @@ class MetricHeightPlacer:
         self, people: Sequence[PersonFrame], heights_m: Sequence[float | None]
     ) -> np.ndarray:
         scale = np.ones(len(people))
-        for i, (person, h) in enumerate(zip(people, heights_m, strict=True)):
-            if h is None:
-                continue  # no record: keep the regressor's own scale
-            st = float(
-                estimate_stature_m(person.joints_3d, person.convention, ratio=self.stature_ratio)
-            )
-            if np.isfinite(st) and st > 0:
-                scale[i] = float(h) / st
+        heights = np.array([np.nan if h is None else float(h) for h in heights_m])
+        for group in _same_shape_groups(people):
+            st = estimate_stature_m(
+                _stack_group(people, group, "joints_3d"), people[group[0]].convention,
+                ratio=self.stature_ratio,
+            )  # fmt: skip
+            h = heights[group]
+            ok = np.isfinite(st) & (st > 0) & np.isfinite(h)  # no record: the model's own scale
+            scale[group[ok]] = h[ok] / st[ok]
         return scale
 
     def _intrinsics_for(self, image_size: tuple[int, int]) -> CameraIntrinsics:
@@ -319,22 +332,21 @@ class MetricHeightPlacer:
             return np.zeros((0, 3))
         k = self._intrinsics_for(image_size)
         scale = self.body_scale(people, heights_m)
-        out = np.empty((len(people), 3))
-        for i, person in enumerate(people):
-            joints = np.asarray(person.joints_3d, dtype=np.float64) * scale[i]
-            t = solve_translation_lsq(
-                joints[None], np.asarray(person.keypoints_2d, dtype=np.float64)[None],
-                np.asarray(person.confidences, dtype=np.float64)[None], k, iterations=self.iterations,
-            )[0]  # fmt: skip
-            if not np.isfinite(t).all():
-                # Too few usable 2D joints: fall back to eq. 1-2 with the camera's own focal
-                # length, the body's depth scaled with the body.
-                f = 0.5 * (k.fx + k.fy)
-                t = translation_from_weak_perspective(
-                    person.cam, person.box_xyxy, image_size, f, self.mu
-                )
-                t = t * scale[i]
-            out[i] = t
+        out = np.full((len(people), 3), np.nan)
+        for group in _same_shape_groups(people):
+            joints = _stack_group(people, group, "joints_3d") * scale[group, None, None]
+            out[group] = solve_translation_lsq(
+                joints, _stack_group(people, group, "keypoints_2d"),
+                _stack_group(people, group, "confidences"), k, iterations=self.iterations,
+            )  # fmt: skip
+        for i in np.flatnonzero(~np.isfinite(out).all(1)):
+            # Too few usable 2D joints: fall back to eq. 1-2 with the camera's own focal
+            # length, the body's depth scaled with the body.
+            f = 0.5 * (k.fx + k.fy)
+            t = translation_from_weak_perspective(
+                people[i].cam, people[i].box_xyxy, image_size, f, self.mu
+            )
+            out[i] = t * scale[i]
         return out
 
 
