@@ -106,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
         db = open_database(path)
         rec_id = _recording(db, frames, args.fps)
         runs, skel = RunRepository(db), SkeletonRepository(db, codec_name=args.codec)
-        run_row = runs.create_run(rec_id, "bench", "0", "crmh-p", {"bench": True})
+        run_id = int(runs.create_run(rec_id, "bench", "0", "crmh-p", {"bench": True}).id or 0)
         people = [_Motion(args.joints, seed=k) for k in range(args.people)]
         size_before = path.stat().st_size
 
@@ -120,14 +120,14 @@ def run(args: argparse.Namespace) -> int:
                 for k, motion in enumerate(people)
             ]
             t0 = time.perf_counter()
-            skel.commit_chunk(run_row.id, start, stop, chunks, {"next_frame": stop})
+            skel.commit_chunk(run_id, start, stop, chunks, {"next_frame": stop})
             commit_s += time.perf_counter() - t0
         wall_s = time.perf_counter() - wall0
 
         read_times = []
         for _ in range(3):
             t0 = time.perf_counter()
-            series = skel.load_series(run_row.id, 0)
+            series = skel.load_series(run_id, 0)
             read_times.append(time.perf_counter() - t0)
         assert len(series) == frames and int(series.frames[-1]) == frames - 1
         db.dispose()  # the last connection to close folds the WAL into the file

@@ -75,18 +75,20 @@ def register_patient(
     notes: str = "",
 ) -> Patient:
     """A new child or therapist, known by a pseudonymous code (DuplicateError if taken)."""
-    values = {
-        "code": v.code(code),
+    clean_code = v.code(code)
+    sex_value = v.sex(sex)
+    values: dict[str, Any] = {
+        "code": clean_code,
         "role": v.role(role).value,
         "birth_year_month": v.birth_year_month(birth_year_month),
-        "sex": (lambda s: s.value if s else None)(v.sex(sex)),
+        "sex": sex_value.value if sex_value else None,
         "notes": v.text(notes, "notes", NOTES_MAX),
         "archived": False,
     }
     with db.session() as s:
-        if records.patient_code_exists(s, values["code"]):
+        if records.patient_code_exists(s, clean_code):
             raise DuplicateError(
-                f"A patient with code {values['code']!r} already exists; choose another code "
+                f"A patient with code {clean_code!r} already exists; choose another code "
                 "or use the existing record."
             )
         patient = records.insert_patient(s, **values)
@@ -211,8 +213,8 @@ def delete_height(db: Database, height_id: int) -> HeightRecord:
 def list_heights(db: Database, code: str) -> list[HeightRecord]:
     """A patient's heights, oldest first."""
     with db.session(write=False) as s:
-        row = records.get_patient(s, str(code).strip())
-        return records.heights_of(s, row.id)
+        patient = records.get_patient(s, str(code).strip())
+        return records.heights_of(s, int(patient.id))  # type: ignore[arg-type]
 
 
 def height_on_date(db: Database, patient_id: int, day: dt.date) -> HeightRecord | None:

@@ -138,3 +138,21 @@ def test_restore_refuses_a_file_that_is_not_a_backup(cli, tmp_path):
     code, _, err = cli("db", "restore", str(junk), "--yes")
     assert code == 2 and "not a clinic database backup" in err
     assert [p["code"] for p in run_json(cli, "patients", "list")] == ["C1"]
+
+
+def test_update_archive_correct_delete(cli):
+    cli("patients", "add", "C1", "--role", "child")
+    updated = run_json(cli, "patients", "update", "C1", "--sex", "male", "--notes", "shy")[0]
+    assert updated["sex"] == "male" and updated["notes"] == "shy"
+    assert run_json(cli, "patients", "archive", "C1")[0]["archived"] is True
+    assert run_json(cli, "patients", "list") == []
+    assert len(run_json(cli, "patients", "list", "--all")) == 1
+    assert run_json(cli, "patients", "archive", "C1", "--restore")[0]["archived"] is False
+    h = run_json(cli, "heights", "add", "C1", "1.10", "--date", "2025-01-01")[0]
+    fixed = run_json(cli, "heights", "correct", str(h["id"]), "--height", "1.01")[0]
+    assert fixed["height_m"] == 1.01 and fixed["measured_on"] == "2025-01-01"
+    assert cli("heights", "correct", str(h["id"]), "--height", "9")[0] == 2
+    assert run_json(cli, "heights", "delete", str(h["id"]))[0]["id"] == h["id"]
+    assert run_json(cli, "heights", "list", "C1") == []
+    actions = [e["action"] for e in run_json(cli, "patients", "history", "C1")]
+    assert actions == ["create", "update", "archive", "restore", "create", "update", "delete"]

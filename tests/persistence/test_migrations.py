@@ -75,9 +75,10 @@ def test_a_newer_database_is_refused_and_left_alone(database):
     assert _tables(database) == TABLES
 
 
-def test_sqlite_settings(tmp_path):
+def test_empty_file_to_head_with_sqlite_settings(tmp_path):
     db = open_database(tmp_path / "c.sqlite3")
     try:
+        assert migrate.current_revisions(db) == (migrate.head_revision(),)
         with db.session(write=False) as s:
             assert s.execute(text("PRAGMA journal_mode")).scalar() == "wal"
             assert s.execute(text("PRAGMA foreign_keys")).scalar() == 1
