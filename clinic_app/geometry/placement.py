@@ -26,7 +26,10 @@ Three methods share one interface (`Placer`):
 
 A person with no height on record keeps the regressor's own scale: crmh-p then uses f of the
 stature the body was regressed with (what the model itself assumed), metric-height does not
-rescale. Neither crashes.
+rescale (nor where the body's stature cannot be read for missing joints). A person whose
+weak-perspective camera is unreadable (s NaN or <= 0) gets a NaN translation from crmh and
+crmh-p; metric-height then needs at least two usable 2D joints. Nothing raises for one bad
+person in a frame; bad configuration and implausible heights raise InvalidInput.
 """
 
 from __future__ import annotations

@@ -65,13 +65,15 @@ def test_known_line_recovered_under_injected_outliers(
         assert fit.intercept == pytest.approx(intercept + 300, abs=12.0)
 
 
-def test_seeded_sampling_is_deterministic() -> None:
-    rng = np.random.default_rng(5)
+@settings(max_examples=10, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), data_seed=st.integers(0, 2**16))
+def test_seeded_sampling_is_deterministic(seed: int, data_seed: int) -> None:
+    rng = np.random.default_rng(data_seed)
     h = rng.uniform(0.8, 1.9, 60)
     z = rng.uniform(1.3, 3.1, 60)
     f = 160 * h + 140 + rng.normal(scale=3.0, size=60) * z**2
-    a = fit_focal_line(h, f, z, iterations=50, seed=11)
-    b = fit_focal_line(h, f, z, iterations=50, seed=11)
+    a = fit_focal_line(h, f, z, iterations=50, seed=seed)
+    b = fit_focal_line(h, f, z, iterations=50, seed=seed)
     assert (a.slope, a.intercept, a.r2) == (b.slope, b.intercept, b.r2)
     np.testing.assert_array_equal(a.inliers, b.inliers)
 

@@ -211,3 +211,19 @@ def test_crmh_p_with_the_cameras_focal_for_the_lateral_offsets() -> None:
     assert model.focal_px(1.05) == pytest.approx(f_child)
     with pytest.raises(InvalidInput, match="positive"):
         make_placer("crmh-p", focal_model=model, lateral_focal_px=0.0)
+
+
+def test_a_person_without_a_readable_camera_gets_nan_not_a_crash() -> None:
+    t = np.array([0.0, 0.3, 2.5])
+    good = weak_perspective_person(_scaled(1.75), t, K_640)
+    bad = weak_perspective_person(_scaled(1.75), t, K_640)
+    bad.cam = np.array([np.nan, np.nan, np.nan])
+    got = make_placer("crmh", focal_px=K_640.fx).place([good, bad], [1.75, 1.75], (640, 480))
+    assert np.isfinite(got[0]).all() and np.isnan(got[1]).all()
+    # metric-height: a body with lost joints keeps the model's scale and still gets placed
+    lost = weak_perspective_person(_scaled(1.75), t, K_640)
+    lost.joints_3d = lost.joints_3d.copy()
+    lost.joints_3d[5] = np.nan  # a shoulder: no stature can be read
+    placer = make_placer("metric-height", intrinsics=K_640)
+    assert placer.body_scale([lost], [1.20])[0] == 1.0
+    np.testing.assert_allclose(placer.place([lost], [1.20], (640, 480))[0], t, atol=1e-6)
