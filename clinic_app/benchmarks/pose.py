@@ -1,0 +1,139 @@
+"""`clinic-app bench pose`: end-to-end processing speed on a two-person clip, split by stage.
+
+Processes a real recording (by default ../shared/data/pose2sim/multi_cam01.mp4, scaled so its
+long side is 640 px) through the whole service into a fresh SQLite file: decoding (in its own
+thread), detection, landmarks, tracking and roles, placement, database commits. Prints the
+frames per second and milliseconds per frame of each stage, next to the target (30 fps with
+two people on a 2-core machine). Stage times are those of the service itself (its `timings`):
+"decode" is the time the pipeline waited for a decoded frame, which the reader thread mostly
+hides; the decoder's own cost is measured apart, on the same frames.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+DESCRIPTION = "pose: end-to-end fps and per-stage split on a two-person clip (target 30 fps)"
+
+TARGET_FPS = 30.0
+DEFAULT_VIDEO = (
+    Path(__file__).resolve().parents[2].parent / "shared" / "data" / "pose2sim" / "multi_cam01.mp4"
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--video", type=Path, default=DEFAULT_VIDEO,
+                        help=f"two-person recording (default {DEFAULT_VIDEO})")
+    parser.add_argument("--max-long-side", type=int, default=640,
+                        help="scale frames to this long side (default 640; 0 = full size)")
+    parser.add_argument("--frames", type=int, default=0, help="frames to process (0 = all)")
+    parser.add_argument("--chunk-frames", type=int, default=120, help="frames per commit")
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+
+
+def _decode_only(video: Path, max_long_side: int | None, frames: int | None) -> float:
+    """Seconds per frame to decode (and scale) the frames in this thread alone."""
+    import cv2
+
+    cap = cv2.VideoCapture(str(video))
+    info_w, info_h = int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)), int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT))
+    scale = 1.0
+    if max_long_side and max(info_w, info_h) > max_long_side:
+        scale = max_long_side / max(info_w, info_h)
+    size = (max(1, round(info_w * scale)), max(1, round(info_h * scale)))
+    n, t0 = 0, time.perf_counter()
+    while frames is None or n < frames:
+        ok, frame = cap.read()
+        if not ok:
+            break
+        if scale != 1.0:
+            cv2.resize(frame, size, interpolation=cv2.INTER_AREA)
+        n += 1
+    cap.release()
+    return (time.perf_counter() - t0) / max(1, n)
+
+
+def measure(video: Path, max_long_side: int | None, frames: int | None,
+            chunk_frames: int) -> dict[str, Any]:
+    import scipy.optimize  # noqa: F401 - its one-time import is not a per-frame cost
+
+    from clinic_app.persistence.database import open_database
+    from clinic_app.persistence.repositories import SkeletonRepository
+    from clinic_app.services import records
+    from clinic_app.services.processing import ProcessingOptions, process_recording
+
+    with tempfile.TemporaryDirectory(prefix="clinic-bench-pose-") as tmp:
+        db = open_database(Path(tmp) / "bench.sqlite3")
+        try:
+            records.register_patient(db, "BENCH-C", "child")
+            records.register_patient(db, "BENCH-T", "therapist")
+            records.add_height(db, "BENCH-C", "2024-01-01", 1.10)
+            records.add_height(db, "BENCH-T", "2024-01-01", 1.75)
+            session = records.create_session(db, "BENCH-C", "BENCH-T", "2024-06-01")
+            rec = records.import_recording(db, session.id, video)
+            timings: dict[str, float] = {}
+            opts = ProcessingOptions(max_long_side=max_long_side, max_frames=frames)
+            t0 = time.perf_counter()
+            run = process_recording(db, rec.id, options=opts, chunk_frames=chunk_frames,
+                                    timings=timings)
+            wall = time.perf_counter() - t0
+            tracks = SkeletonRepository(db).tracks(run.id)
+        finally:
+            db.dispose()
+    n = run.frames_done
+    stages = {
+        "decode (wait)": timings.get("decode", 0.0),
+        "detect": timings.get("detect", 0.0),
+        "landmarks": timings.get("landmarks", 0.0),
+        "pose other": max(0.0, timings.get("estimate", 0.0) - timings.get("detect", 0.0)
+                          - timings.get("landmarks", 0.0)),
+        "tracking+roles": timings.get("tracking", 0.0),
+        "placement": timings.get("placement", 0.0),
+        "database": timings.get("database", 0.0),
+    }
+    loop = sum(stages.values())
+    people = sorted((t.frames_valid for t in tracks), reverse=True)
+    return {
+        "video": str(video), "frames": n, "frame_size_long_side": max_long_side or "full",
+        "fps_end_to_end": n / wall if wall > 0 else 0.0,
+        "fps_pipeline": run.fps_measured,
+        "wall_s": wall, "start_up_s": max(0.0, wall - loop),
+        "ms_per_frame": {k: 1000.0 * v / max(1, n) for k, v in stages.items()},
+        "decode_alone_ms_per_frame": 1000.0 * _decode_only(video, max_long_side, frames or None),
+        "tracks_frames_valid": people,
+        "target_fps": TARGET_FPS,
+        "cpu_count": os.cpu_count(),
+        "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    from clinic_app.domain.errors import RecordingError
+
+    if not args.video.is_file():
+        raise RecordingError(f"The benchmark video {args.video} is not there; pass --video FILE.")
+    figures = measure(args.video, args.max_long_side or None, args.frames or None,
+                      args.chunk_frames)
+    if args.json:
+        print(json.dumps(figures, indent=2))
+        return 0
+    print(f"pose benchmark: {figures['video']}")
+    print(f"  {figures['frames']} frames, long side {figures['frame_size_long_side']} px, "
+          f"{figures['cpu_count']} CPUs, load average {figures['load_average']}")
+    print(f"  end to end (incl. model load): {figures['fps_end_to_end']:.1f} fps "
+          f"({figures['wall_s']:.1f} s)")
+    print(f"  processing loop:               {figures['fps_pipeline'] or 0:.1f} fps "
+          f"(target {TARGET_FPS:.0f})")
+    print("  per stage, ms per frame:")
+    for name, ms in figures["ms_per_frame"].items():
+        print(f"    {name:<16}{ms:8.2f}")
+    print(f"    {'decode alone':<16}{figures['decode_alone_ms_per_frame']:8.2f}  "
+          "(hidden by the reader thread)")
+    print(f"  frames per track: {figures['tracks_frames_valid']}")
+    return 0
