@@ -135,10 +135,14 @@ def add_camera(
 
 
 def get_camera(db: Database, name_or_id: str | int) -> Camera:
+    """A camera by id (an int) or by name (text; a name of digits falls back to the id)."""
     with db.session(write=False) as s:
-        cam = records.camera_by_name(s, str(name_or_id).strip())
-        if cam is None and str(name_or_id).strip().isdigit():
-            cam = records.camera_by_id(s, int(name_or_id))
+        if isinstance(name_or_id, int):
+            cam = records.camera_by_id(s, name_or_id)
+        else:
+            cam = records.camera_by_name(s, str(name_or_id).strip())
+            if cam is None and str(name_or_id).strip().isdigit():
+                cam = records.camera_by_id(s, int(name_or_id))
         if cam is None:
             raise NotFound(f"There is no camera {name_or_id!r}.")
         return cam

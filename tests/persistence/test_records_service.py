@@ -249,6 +249,7 @@ def test_camera_focal_model_replaces_the_general_one_for_that_camera(database):
     cam = svc.add_camera(database, "room-2", width=1080, height=1920, intrinsics=intr,
                          distortion=[0.1, -0.05, 0.0, 0.0, 0.01])
     assert svc.get_camera(database, str(cam.id)) == cam and cam.intrinsics == intr
+    assert svc.get_camera(database, cam.id) == svc.get_camera(database, "room-2") == cam
     fitted = svc.save_focal_model(database, FocalModel(
         id=None, name="room-2 fit", slope=170.0, intercept=120.0, r2=0.99, sample_count=8,
         camera_id=cam.id))
