@@ -345,6 +345,10 @@ _register(
         ),
         # No ears in the TRC: the head centre is taken between the nose and the head-top marker.
         {**_BASE_COMMON, "head": ("Nose", "Head")},
+        # From the Pose2Sim reference (single_triangulated.trc): the head-top keypoint is at
+        # most 1.60 m above the heels, + about 6 cm for heel-to-sole and crown, over a median
+        # bone chain of 1.615 m. Uncertain by a few per cent (the man's height is not given).
+        stature_ratio=1.03,
         description="OpenPose BODY_25B as written to TRC by Pose2Sim (21 markers)",
     )
 )

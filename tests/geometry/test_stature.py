@@ -56,3 +56,30 @@ def test_missing_joints() -> None:
     assert np.isnan(estimate_stature_m(body, "coco17"))
     with pytest.raises(FittingError, match="cannot be fitted"):
         fit_stature_ratio(body[None], 1.7, "coco17")
+
+
+def _trc_joints() -> np.ndarray:
+    lines = shared_file("pose2sim/single_triangulated.trc").read_text().splitlines()[5:]
+    rows = [line.split("\t")[2:65] for line in lines if line.strip()]
+    return np.array(rows, dtype=float).reshape(-1, 21, 3)  # TRC: Y up
+
+
+def test_body25b_stature_agrees_with_the_reference_mans_head_top() -> None:
+    joints = _trc_joints()
+    conv = get_convention("body25b")
+    head_top = joints[:, conv.index("Head"), 1] - joints[
+        :, [conv.index("LHeel"), conv.index("RHeel")], 1
+    ].mean(1)
+    stature = np.median(estimate_stature_m(joints, conv))
+    assert head_top.max() < stature < head_top.max() + 0.12
+
+
+def test_kinect_v2_stature_is_stable_on_a_real_recording() -> None:
+    from clinic_app.io.kinect_v2 import read_kinect_v2_csv
+
+    rec = read_kinect_v2_csv(shared_file("kinect_v2/wavehand.csv"))
+    stature = estimate_stature_m(rec.to_opencv(tracked_only=True), "kinect_v2")
+    ok = np.isfinite(stature)
+    assert ok.mean() > 0.9
+    assert 1.4 < np.median(stature[ok]) < 2.0  # an adult
+    assert np.percentile(stature[ok], 95) - np.percentile(stature[ok], 5) < 0.1
