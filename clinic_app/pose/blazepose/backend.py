@@ -1,8 +1,10 @@
 """Multi-person BlazePose: detect on a schedule, follow each person's region between frames.
 
-Per frame: (1) if nobody is followed, someone was lost in the last frame, or `detect_interval`
-frames have passed, the detector runs on the full frame and on overlapping tiles, and each
-detection not already covered by a followed region starts a new one; (2) the landmark model
+Per frame: (1) the detector runs on the full frame when nobody is followed or
+`detect_interval` frames have passed, and also on overlapping tiles when someone followed was
+lost in the last frame or `tile_interval` frames have passed (tiles cost one detector run
+each, so they come less often); each detection not already covered by a followed region
+starts a new one; (2) the landmark model
 runs on every region; a region whose pose flag falls below `min_pose_score` is dropped (and
 re-detection is requested), the others move to the region their own landmarks 33-34 predict;
 (3) two regions that converged onto one person are merged (the older keeps its id); (4) each
@@ -29,7 +31,7 @@ import numpy as np
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.skeleton import PersonFrame
 from clinic_app.geometry.weak_perspective import fit_weak_perspective
-from clinic_app.pose.blazepose.detector import Detection, PoseDetector
+from clinic_app.pose.blazepose.detector import Detection, PoseDetector, Window
 from clinic_app.pose.blazepose.landmarks import LandmarkModel, LandmarkResult
 from clinic_app.pose.blazepose.roi import Region, region_from_keypoints
 from clinic_app.pose.blazepose.tiling import TILE_FRACTION, TILE_OVERLAP, detection_windows
@@ -53,8 +55,10 @@ class _Followed:
 class BlazePoseEstimator:
     """The bundled default backend (see the module docstring for the per-frame steps).
 
-    detect_interval: frames between scheduled re-detections (1 = every frame).
+    detect_interval: frames between scheduled full-frame detections (1 = every frame).
     tiles: also detect on tiles (finds small, far people; costs one detector run per tile).
+    tile_interval: frames between scheduled tile detections (default 3 x detect_interval);
+        a lost person triggers one at once.
     min_pose_score: pose-flag threshold below which a region counts as lost (mediapipe: 0.5).
     max_people: at most this many regions are followed (the highest detection scores win).
     """
@@ -68,6 +72,7 @@ class BlazePoseEstimator:
         *,
         models_dir: str | Path | None = None,
         detect_interval: int = 10,
+        tile_interval: int | None = None,
         tiles: bool = True,
         tile_fraction: float = TILE_FRACTION,
         tile_overlap: float = TILE_OVERLAP,
@@ -91,6 +96,9 @@ class BlazePoseEstimator:
             files["pose_landmark_full.tflite"], num_threads=num_threads, refine=refine_with_heatmap
         )
         self.detect_interval = int(detect_interval)
+        self.tile_interval = int(tile_interval or 3 * detect_interval)
+        if self.tile_interval < 1:
+            raise InvalidInput(f"tile_interval must be 1 or more frames, not {tile_interval}.")
         self.tiles = bool(tiles)
         self.tile_fraction = float(tile_fraction)
         self.tile_overlap = float(tile_overlap)
@@ -108,6 +116,7 @@ class BlazePoseEstimator:
     def parameters(self) -> dict[str, Any]:
         return {
             "detect_interval": self.detect_interval,
+            "tile_interval": self.tile_interval,
             "tiles": self.tiles,
             "tile_fraction": self.tile_fraction,
             "tile_overlap": self.tile_overlap,
@@ -123,7 +132,8 @@ class BlazePoseEstimator:
     def reset(self) -> None:
         self._followed: list[_Followed] = []
         self._next_id = 0
-        self._last_detect: int | None = None
+        self._last_full: int | None = None
+        self._last_tiles: int | None = None
         self._redetect = True
         self.timings = {"detect": 0.0, "landmarks": 0.0, "postprocess": 0.0}
         self.counts = {"frames": 0, "detector_runs": 0, "landmark_runs": 0}
@@ -133,7 +143,8 @@ class BlazePoseEstimator:
             "version": STATE_VERSION,
             "regions": [{"id": f.region_id, **f.region.to_dict()} for f in self._followed],
             "next_id": self._next_id,
-            "last_detect": self._last_detect,
+            "last_full": self._last_full,
+            "last_tiles": self._last_tiles,
             "redetect": self._redetect,
         }
 
@@ -145,12 +156,12 @@ class BlazePoseEstimator:
             )
         self._followed = [_Followed(int(r["id"]), Region.from_dict(r)) for r in state["regions"]]
         self._next_id = int(state["next_id"])
-        last = state["last_detect"]
-        self._last_detect = None if last is None else int(last)
+        self._last_full = None if state["last_full"] is None else int(state["last_full"])
+        self._last_tiles = None if state["last_tiles"] is None else int(state["last_tiles"])
         self._redetect = bool(state["redetect"])
 
     # -- per frame ---------------------------------------------------------------------------
-    def _windows_for(self, width: int, height: int) -> list:
+    def _windows_for(self, width: int, height: int) -> list[Window]:
         key = (width, height)
         if key not in self._windows:
             self._windows[key] = detection_windows(
@@ -159,14 +170,30 @@ class BlazePoseEstimator:
             )
         return self._windows[key]
 
-    def _due(self, frame_index: int) -> bool:
-        return (
+    @staticmethod
+    def _elapsed(last: int | None, frame_index: int, interval: int) -> bool:
+        # going back in the video (frame_index < last) counts as due
+        return last is None or not 0 <= frame_index - last < interval
+
+    def _windows_due(self, frame_index: int, width: int, height: int) -> list[Window]:
+        """Which detector windows to run on this frame (none when following is enough)."""
+        windows = self._windows_for(width, height)
+        full = (
             self._redetect
             or not self._followed
-            or self._last_detect is None
-            or frame_index - self._last_detect >= self.detect_interval
-            or frame_index < self._last_detect  # the caller went back in the video
+            or self._elapsed(self._last_full, frame_index, self.detect_interval)
         )
+        tiles = self.tiles and (
+            self._redetect or self._elapsed(self._last_tiles, frame_index, self.tile_interval)
+        )
+        if tiles:
+            self._last_tiles = frame_index
+        if full or tiles:
+            self._last_full = frame_index
+        self._redetect = False
+        if tiles:
+            return windows
+        return windows[:1] if full else []
 
     def _add_new(self, detections: list[Detection]) -> None:
         """Start a region for each detection that no followed region already covers.
@@ -196,12 +223,10 @@ class BlazePoseEstimator:
         self.counts["frames"] += 1
         t0 = time.perf_counter()
         first_new = self._next_id
-        if self._due(frame_index):
-            windows = self._windows_for(width, height)
+        windows = self._windows_due(frame_index, width, height)
+        if windows:
             self._add_new(self.detector.detect(frame_bgr, windows))
             self.counts["detector_runs"] += len(windows)
-            self._last_detect = frame_index
-            self._redetect = False
         t1 = time.perf_counter()
         results: list[tuple[_Followed, LandmarkResult]] = []
         kept: list[_Followed] = []

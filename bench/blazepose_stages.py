@@ -1,0 +1,80 @@
+"""Per-stage timings of the bundled BlazePose backend on a real clip (prints figures only).
+
+    .venv/bin/python bench/blazepose_stages.py [--clip PATH] [--long-side 640] [--frames 100]
+        [--detect-interval 10] [--no-tiles] [--threads 2]
+
+Default clip: ../shared/data/pose2sim/multi_cam01.mp4 (the man and a woman in front, plus a
+small bystander at the back that only the tiles find). Figures: wall-clock ms per frame for
+decoding (in its own thread, so mostly hidden), detection (all windows, amortised over the
+schedule), landmarks (all people), post-processing; ms per detector window and per landmark
+run; the estimator's frames per second with decoding overlapped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+import warnings
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--clip", type=Path,
+                        default=REPO.parent / "shared" / "data" / "pose2sim" / "multi_cam01.mp4")
+    parser.add_argument("--long-side", type=int, default=640)
+    parser.add_argument("--frames", type=int, default=100)
+    parser.add_argument("--detect-interval", type=int, default=10)
+    parser.add_argument("--no-tiles", action="store_true")
+    parser.add_argument("--threads", type=int, default=2)
+    args = parser.parse_args(argv)
+    warnings.simplefilter("ignore")
+
+    from clinic_app.pose.factory import create_estimator
+    from clinic_app.pose.video import FrameSource
+
+    estimator = create_estimator(
+        "blazepose", detect_interval=args.detect_interval, tiles=not args.no_tiles,
+        num_threads=args.threads,
+    )
+    people = 0
+    decode_wait = 0.0
+    with FrameSource(args.clip, max_long_side=args.long_side) as source:
+        frames = iter(source)
+        n = 0
+        t_start = time.perf_counter()
+        while n < args.frames:
+            t0 = time.perf_counter()
+            try:
+                index, frame = next(frames)
+            except StopIteration:
+                break
+            decode_wait += time.perf_counter() - t0
+            people += len(estimator.estimate(frame, index))
+            n += 1
+        wall = time.perf_counter() - t_start
+        size = source.size
+    t, c = estimator.timings, estimator.counts
+    print(f"clip {args.clip.name} at {size[0]}x{size[1]}, {n} frames, "
+          f"detect every {args.detect_interval} frames, tiles {'off' if args.no_tiles else 'on'}, "
+          f"{args.threads} threads")
+    print(f"people per frame            {people / n:.2f}")
+    print(f"decode wait      ms/frame   {1000 * decode_wait / n:.2f}")
+    print(f"detect           ms/frame   {1000 * t['detect'] / n:.2f}   "
+          f"({c['detector_runs']} detector windows, "
+          f"{1000 * t['detect'] / max(1, c['detector_runs']):.2f} ms each)")
+    print(f"landmarks        ms/frame   {1000 * t['landmarks'] / n:.2f}   "
+          f"({c['landmark_runs']} runs, {1000 * t['landmarks'] / max(1, c['landmark_runs']):.2f} "
+          "ms per person)")
+    print(f"postprocess      ms/frame   {1000 * t['postprocess'] / n:.2f}")
+    print(f"total            ms/frame   {1000 * wall / n:.2f}   = {n / wall:.1f} fps")
+    estimator.close()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
