@@ -43,9 +43,24 @@ class Trend:
     ci_high: float
     n: int
     r2: float
+    residual_sd: float = float("nan")  # s = sqrt(SSR / (n - 2)), the measure's unit
+    mean_month: float = 0.0  # mean of the fitted sessions' months since first_day
 
     def value_on(self, day: dt.date) -> float:
         return self.intercept + self.slope_per_month * months_between(self.first_day, day)
+
+    def band_half_width(self, day: dt.date) -> float:
+        """Half width of the 95 % confidence band of the fitted mean on `day` (NaN if n < 3).
+
+        se(t) = sqrt(s^2 / n + SE(b)^2 (t - t_mean)^2), times Student's t with n - 2 dof.
+        """
+        if self.n < 3 or not math.isfinite(self.slope_se):
+            return float("nan")
+        from scipy import stats
+
+        t = months_between(self.first_day, day)
+        se = math.sqrt(self.residual_sd ** 2 / self.n + self.slope_se ** 2 * (t - self.mean_month) ** 2)
+        return float(stats.t.ppf(0.5 + CONFIDENCE / 2, self.n - 2)) * se
 
     @property
     def significant(self) -> bool:
@@ -95,12 +110,13 @@ def fit_trend(points: Sequence[ProgressPoint]) -> Trend | None:
     ss_tot = float(np.sum((y - y_mean) ** 2))
     r2 = 1.0 - float(np.sum(resid ** 2)) / ss_tot if ss_tot > 0 else 1.0
     if n >= 3:
-        se = math.sqrt(float(np.sum(resid ** 2)) / (n - 2) / sxx)
+        sd = math.sqrt(float(np.sum(resid ** 2)) / (n - 2))
+        se = sd / math.sqrt(sxx)
         half = float(stats.t.ppf(0.5 + CONFIDENCE / 2, n - 2)) * se
         lo, hi = slope - half, slope + half
     else:
-        se = lo = hi = float("nan")
-    return Trend(first, intercept, slope, se, lo, hi, n, r2)
+        sd = se = lo = hi = float("nan")
+    return Trend(first, intercept, slope, se, lo, hi, n, r2, sd, float(t_mean))
 
 
 def measure_progress(key: str, points: Sequence[ProgressPoint]) -> MeasureProgress:

@@ -17,23 +17,27 @@ FORWARD = np.array([0.0, 0.0, -1.0])
 UPPER_ARM, FOREARM, THIGH, SHANK = 0.30, 0.25, 0.42, 0.42
 
 
-def standing(n: int, centre=(0.0, 0.0, 2.5)) -> np.ndarray:
-    """(n, 33, 3): arms hanging, legs straight; mid-hip at `centre` (metres)."""
+def standing(n: int, centre=(0.0, 0.0, 2.5), scale: float = 1.0) -> np.ndarray:
+    """(n, 33, 3): arms hanging, legs straight; mid-hip at `centre` (metres).
+
+    scale 1 is an adult of about 1.7 m (upper arm 0.30 m, thigh 0.42 m); a child of height h
+    is scale h / 1.7.
+    """
     c = np.asarray(centre, dtype=np.float64)
     j = np.full((n, J, 3), np.nan)
-    hip_half, sh_half, trunk = 0.10, 0.18, 0.50
+    hip_half, sh_half, trunk = 0.10 * scale, 0.18 * scale, 0.50 * scale
     pts = {
         23: c - RIGHT * hip_half, 24: c + RIGHT * hip_half,
         11: c + UP * trunk - RIGHT * sh_half, 12: c + UP * trunk + RIGHT * sh_half,
-        0: c + UP * (trunk + 0.25),
+        0: c + UP * (trunk + 0.25 * scale),
     }
     for side, sh, hip in (("l", 11, 23), ("r", 12, 24)):
-        el = pts[sh] - UP * UPPER_ARM
+        el = pts[sh] - UP * UPPER_ARM * scale
         pts[13 if side == "l" else 14] = el
-        pts[15 if side == "l" else 16] = el - UP * FOREARM
-        kn = pts[hip] - UP * THIGH
+        pts[15 if side == "l" else 16] = el - UP * FOREARM * scale
+        kn = pts[hip] - UP * THIGH * scale
         pts[25 if side == "l" else 26] = kn
-        pts[27 if side == "l" else 28] = kn - UP * SHANK
+        pts[27 if side == "l" else 28] = kn - UP * SHANK * scale
     for k, p in pts.items():
         j[:, k] = p
     # the remaining landmarks sit on the nose so that no joint is NaN
@@ -42,18 +46,18 @@ def standing(n: int, centre=(0.0, 0.0, 2.5)) -> np.ndarray:
     return j
 
 
-def set_arm(j: np.ndarray, side: str, direction: np.ndarray, elbow_flex_deg: float = 0.0
-            ) -> None:
+def set_arm(j: np.ndarray, side: str, direction: np.ndarray, elbow_flex_deg: float = 0.0,
+            scale: float = 1.0) -> None:
     """Point the upper arm of `side` along direction (n, 3) unit vectors; bend the elbow upwards."""
     sh, el, wr = (11, 13, 15) if side == "left" else (12, 14, 16)
     d = direction / np.linalg.norm(direction, axis=-1, keepdims=True)
-    j[:, el] = j[:, sh] + UPPER_ARM * d
+    j[:, el] = j[:, sh] + UPPER_ARM * scale * d
     # forearm rotated from the upper arm's direction towards UP by the flexion angle
     perp = UP - np.sum(UP * d, axis=-1, keepdims=True) * d
     norm = np.linalg.norm(perp, axis=-1, keepdims=True)
     perp = np.where(norm > 1e-6, perp / np.where(norm > 1e-6, norm, 1), FORWARD)
     a = np.radians(elbow_flex_deg)
-    j[:, wr] = j[:, el] + FOREARM * (np.cos(a) * d + np.sin(a) * perp)
+    j[:, wr] = j[:, el] + FOREARM * scale * (np.cos(a) * d + np.sin(a) * perp)
 
 
 def abduction_direction(side: str, deg: np.ndarray) -> np.ndarray:

@@ -44,6 +44,12 @@ def test_noisy_line_matches_scipy_linregress_and_its_interval() -> None:
     half = stats.t.ppf(0.975, months.size - 2) * ref.stderr
     assert (trend.ci_low, trend.ci_high) == pytest.approx((ref.slope - half, ref.slope + half))
     assert trend.significant  # -1.2/month over 8 months with noise 2
+    # the band of the fitted mean is narrowest at the mean month and matches the OLS formula
+    s = np.sqrt(np.sum((values - (ref.intercept + ref.slope * t)) ** 2) / (t.size - 2))
+    mid = START + dt.timedelta(days=round(t.mean() * DAYS_PER_MONTH))
+    expected = stats.t.ppf(0.975, t.size - 2) * s / np.sqrt(t.size)
+    assert trend.band_half_width(mid) == pytest.approx(expected, rel=1e-3)
+    assert trend.band_half_width(pts[-1].day) > trend.band_half_width(mid)
 
 
 def test_poor_sessions_are_kept_as_points_but_not_fitted() -> None:

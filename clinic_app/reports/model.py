@@ -1,0 +1,77 @@
+"""What a progress report shows, as plain data: filled by services.reports, drawn by pdf.py.
+
+Keeping the report's content apart from its drawing lets the PDF be built (and benchmarked)
+from any source and keeps the database out of this package.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from clinic_app.metrics.progress import MeasureProgress
+
+PAPER_SIZES = ("a4", "letter")
+
+
+@dataclass(frozen=True)
+class ReportSession:
+    """One processed recording of one session, with the measures computed from it."""
+
+    session_id: int
+    day: dt.date
+    recording_id: int
+    therapist_code: str | None
+    activity: str
+    duration_s: float
+    child_height_m: float | None
+    backend: str
+    backend_version: str
+    placement: str
+    focal_model: str  # a readable description, e.g. "f = 164.47 h + 135.23 px (paper)"
+    values: dict[str, float]
+    flags: tuple[str, ...] = ()
+    coverage_child: float = float("nan")  # %
+    coverage_therapist: float = float("nan")  # %
+    coverage_both: float = float("nan")  # %
+
+
+@dataclass(frozen=True)
+class SnapshotPerson:
+    role: str  # "child" | "therapist" | "unknown"
+    joints: np.ndarray  # (J, 3) metres, camera frame
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """People of one frame of a recording, to draw as 3D skeletons."""
+
+    day: dt.date
+    frame: int
+    time_s: float
+    bones: tuple[tuple[int, int], ...]
+    people: tuple[SnapshotPerson, ...]
+
+
+@dataclass(frozen=True)
+class ReportData:
+    child_code: str
+    therapist_codes: tuple[str, ...]
+    age_range_years: tuple[float, float] | None
+    sessions: tuple[ReportSession, ...]  # by date
+    progress: dict[str, MeasureProgress]  # measure key -> points and trend
+    snapshots: tuple[Snapshot, ...] = ()
+    notes: str = ""
+    generated_on: dt.date = field(default_factory=dt.date.today)
+    lang: str = "en"
+    paper: str = "a4"
+
+    @property
+    def first_day(self) -> dt.date:
+        return self.sessions[0].day
+
+    @property
+    def last_day(self) -> dt.date:
+        return self.sessions[-1].day

@@ -1,0 +1,163 @@
+"""Use case: a child's progress report as a PDF, from the stored sessions and skeletons.
+
+Gathers the child's processed recordings in a period, computes every measure
+(services.measures), fits each measure's trend across sessions (metrics.progress), picks
+skeleton snapshots of the latest session, and hands the lot to reports.pdf. With no processed
+session in the period it raises ReportError and writes nothing.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from clinic_app.domain.errors import InvalidInput, ReportError
+from clinic_app.metrics.catalogue import REPORT_KEYS
+from clinic_app.metrics.progress import ProgressPoint, measure_progress
+from clinic_app.persistence.database import Database
+from clinic_app.reports.model import (
+    PAPER_SIZES,
+    ReportData,
+    ReportSession,
+    Snapshot,
+    SnapshotPerson,
+)
+from clinic_app.services.measures import RecordingMeasures, child_measures
+
+SNAPSHOT_COUNT = 3
+
+
+def focal_description(parameters: dict[str, Any], placement: str) -> str:
+    """How the run's people were placed in depth, from the run's stored parameters."""
+    info = parameters.get("placement") if isinstance(parameters, dict) else None
+    info = info if isinstance(info, dict) else {}
+    model = info.get("focal_model")
+    if isinstance(model, dict) and "slope" in model and "intercept" in model:
+        name = f" ({model['name']})" if model.get("name") else ""
+        return f"f = {float(model['slope']):.2f} h + {float(model['intercept']):.2f} px{name}"
+    if info.get("focal_px") is not None:
+        return f"f = {float(info['focal_px']):.1f} px (one focal length)"
+    if isinstance(info.get("intrinsics"), dict):
+        k = info["intrinsics"]
+        return f"intrinsics fx {float(k.get('fx', float('nan'))):.1f} px, body scaled to height"
+    return "not recorded" if placement != "metric-height" else "camera intrinsics"
+
+
+def _age_years(birth_year_month: str | None, day: dt.date) -> float | None:
+    if not birth_year_month:
+        return None
+    year, month = (int(x) for x in birth_year_month.split("-"))
+    return (day - dt.date(year, month, 1)).days / 365.25
+
+
+def _pick_snapshots(db: Database, result: RecordingMeasures, count: int = SNAPSHOT_COUNT
+                    ) -> tuple[Snapshot, ...]:
+    """Representative frames of one recording: the child's highest arm, and frames spread
+    evenly over the child's time in view."""
+    from clinic_app.geometry.conventions import get_convention
+    from clinic_app.metrics.imitation import arm_features
+    from clinic_app.metrics.joints import joint_index
+    from clinic_app.metrics.session_measures import merge_role
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    if result.run.id is None:
+        return ()
+    series = SkeletonRepository(db).load_run_series(result.run.id)
+    child = merge_role(series, "child")
+    if child is None or child.frames.size == 0:
+        return ()
+    therapist = merge_role(series, "therapist")
+    elevation = np.nanmax(arm_features(child.joints, joint_index(child.convention))[:, [0, 2]],
+                          axis=1)
+    picks: list[int] = []
+    if np.any(np.isfinite(elevation)):
+        picks.append(int(np.nanargmax(elevation)))
+    for q in np.linspace(0, 1, count + 1)[1:-1] if count > 1 else []:
+        picks.append(int(round(q * (child.frames.size - 1))))
+    picks = sorted(set(picks))[:count]
+    bones = tuple(get_convention(child.convention).bones)
+    out = []
+    for k in picks:
+        frame = int(child.frames[k])
+        people = [SnapshotPerson("child", child.joints[k].astype(np.float64))]
+        if therapist is not None:
+            hit = np.searchsorted(therapist.frames, frame)
+            if hit < therapist.frames.size and therapist.frames[hit] == frame:
+                people.append(SnapshotPerson("therapist",
+                                             therapist.joints[hit].astype(np.float64)))
+        out.append(Snapshot(result.day, frame, frame / child.fps, bones, tuple(people)))
+    return tuple(out)
+
+
+def report_session(r: RecordingMeasures) -> ReportSession:
+    m = r.measures
+    return ReportSession(
+        session_id=int(r.session.id or 0), day=r.day, recording_id=int(r.recording.id or 0),
+        therapist_code=r.therapist_code, activity=r.session.activity,
+        duration_s=float(r.recording.duration_s), child_height_m=r.child_height_m,
+        backend=r.run.backend, backend_version=r.run.backend_version,
+        placement=str(r.run.placement),
+        focal_model=focal_description(dict(r.run.parameters or {}), str(r.run.placement)),
+        values=dict(m.values), flags=tuple(m.quality.flags),
+        coverage_child=m.values.get("coverage_child", math.nan),
+        coverage_therapist=m.values.get("coverage_therapist", math.nan),
+        coverage_both=m.values.get("coverage_both", math.nan),
+    )
+
+
+def build_report_data(db: Database, child_code: str, *, date_from: dt.date | None = None,
+                      date_to: dt.date | None = None, lang: str = "en", paper: str = "a4",
+                      notes: str = "", today: dt.date | None = None,
+                      snapshots: bool = True) -> ReportData:
+    """Everything the report shows; ReportError when the child has no processed session."""
+    from clinic_app.reports.i18n import check_lang
+    from clinic_app.services import records
+
+    check_lang(lang)
+    if paper not in PAPER_SIZES:
+        raise InvalidInput(f"The paper size must be one of {', '.join(PAPER_SIZES)}, "
+                           f"not {paper!r}.")
+    child = records.get_patient(db, child_code)
+    results = child_measures(db, child.code, date_from, date_to)
+    if not results:
+        period = ""
+        if date_from or date_to:
+            period = (f" between {date_from.isoformat() if date_from else 'the start'} and "
+                      f"{date_to.isoformat() if date_to else 'today'}")
+        raise ReportError(
+            f"There is nothing to report for {child.code} yet: no session{period} has a "
+            "processed recording. Import a recording and process it first "
+            "(clinic-app recordings import, then clinic-app process)."
+        )
+    sessions = tuple(report_session(r) for r in results)
+    progress = {}
+    for key in REPORT_KEYS:
+        points = [ProgressPoint(s.session_id, s.day, float(s.values.get(key, math.nan)),
+                                poor_quality=bool(s.flags), flags=s.flags) for s in sessions]
+        progress[key] = measure_progress(key, points)
+    ages = [a for a in (_age_years(child.birth_year_month, s.day) for s in sessions)
+            if a is not None]
+    therapists = tuple(sorted({s.therapist_code for s in sessions if s.therapist_code}))
+    return ReportData(
+        child_code=child.code, therapist_codes=therapists,
+        age_range_years=(min(ages), max(ages)) if ages else None, sessions=sessions,
+        progress=progress, snapshots=_pick_snapshots(db, results[-1]) if snapshots else (),
+        notes=notes, generated_on=today or dt.date.today(), lang=lang, paper=paper)
+
+
+def export_report(db: Database, child_code: str, out_path: str | os.PathLike[str], *,
+                  date_from: dt.date | None = None, date_to: dt.date | None = None,
+                  lang: str = "en", paper: str = "a4", notes: str = "") -> Path:
+    """Write the child's progress report to out_path (whole, or not at all)."""
+    from clinic_app.reports.pdf import write_report_pdf
+
+    if len(notes) > 10_000:
+        raise InvalidInput("The notes are longer than 10,000 characters; shorten them.")
+    data = build_report_data(db, child_code, date_from=date_from, date_to=date_to, lang=lang,
+                             paper=paper, notes=notes)
+    return write_report_pdf(data, out_path)
