@@ -42,6 +42,26 @@ def parameters_key(parameters: Mapping[str, Any]) -> str:
         ) from exc
 
 
+def _plain_json(value: Any) -> Any:
+    """numpy scalars and arrays inside a resume state, as the JSON numbers and lists they hold."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON")
+
+
+def resume_state_json(state: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """A resume state as plain JSON (numpy values converted), or InvalidInput if it is not."""
+    if state is None:
+        return None
+    try:
+        return json.loads(json.dumps(dict(state), default=_plain_json))
+    except (TypeError, ValueError) as exc:
+        raise InvalidInput(
+            "The processing resume state must be plain JSON data; nothing was stored.",
+            details=str(exc),
+        ) from exc
+
+
 def _run_row(session: Session, run_id: int, *, lock: bool = False) -> m.RunRow:
     stmt = select(m.RunRow).where(m.RunRow.id == run_id)
     if lock:
@@ -216,6 +236,7 @@ class SkeletonRepository:
         """
         if frame_stop <= frame_start:
             raise InvalidInput(f"A chunk must cover at least one frame ({frame_start}..{frame_stop}).")
+        state = resume_state_json(resume_state)
         encoded = []
         for chunk in tracks:
             arrays = _validated(chunk, frame_start, frame_stop)
@@ -269,7 +290,7 @@ class SkeletonRepository:
                     )
                 )
             run.frames_done = frame_stop
-            run.resume_state = dict(resume_state) if resume_state is not None else None
+            run.resume_state = state
 
     def update_track_roles(self, run_id: int, roles: Mapping[int, tuple[str, str]]) -> None:
         """The automatic roles (track_id -> (role, cue)); a manual override still wins on read."""

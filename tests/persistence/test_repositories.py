@@ -205,3 +205,16 @@ def test_delete_run_removes_its_chunks(database):
     skel.delete_run(run.id)
     counts = table_counts(database)
     assert counts["processing_runs"] == counts["skeleton_tracks"] == counts["skeleton_chunks"] == 0
+
+
+def test_resume_state_takes_numpy_values_and_refuses_objects(database):
+    rec = make_recording(database, frame_count=20)
+    runs, skel = RunRepository(database), SkeletonRepository(database)
+    run = runs.create_run(rec, "b", "1", "crmh-p", {})
+    state = {"next": np.int64(10), "tracks": np.array([1, 2]), "mean": np.float32(0.5)}
+    skel.commit_chunk(run.id, 0, 10, [make_chunk(0, 0, 10)], state)
+    assert runs.get_resume_state(run.id) == {"next": 10, "tracks": [1, 2], "mean": 0.5}
+    before = table_counts(database)
+    with pytest.raises(InvalidInput, match="plain JSON"):
+        skel.commit_chunk(run.id, 10, 20, [make_chunk(0, 10, 20)], {"tracker": object()})
+    assert table_counts(database) == before
