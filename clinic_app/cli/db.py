@@ -52,7 +52,7 @@ def _upgrade(args: argparse.Namespace) -> int:
     after = migrate.current_revisions(db)
     text = (f"Database at schema {after[0]} (was {before[0] if before else 'empty'})."
             if before != after else f"Database already at schema {after[0]}.")
-    return _report(args, {"url": repr(db), "before": list(before), "after": list(after)}, text)
+    return _report(args, {"url": db.display_url, "before": list(before), "after": list(after)}, text)
 
 
 def _backup(args: argparse.Namespace) -> int:
@@ -83,7 +83,7 @@ def _info(args: argparse.Namespace) -> int:
     db = open_db(args, upgrade=False)
     current = migrate.current_revisions(db)
     head = migrate.head_revision()
-    data = {"url": repr(db), "dialect": db.engine.dialect.name, "revision": list(current),
+    data = {"url": db.display_url, "dialect": db.engine.dialect.name, "revision": list(current),
             "head": head, "up_to_date": list(current) == [head]}
     text = (f"database: {data['url']}\nschema:   {current[0] if current else 'empty'}"
             f"{'' if data['up_to_date'] else f' (this version expects {head}: run clinic-app db upgrade)'}")

@@ -107,12 +107,17 @@ class Database:
             with session.begin():
                 yield session
 
+    @property
+    def display_url(self) -> str:
+        """The URL with any password hidden, for messages and `clinic-app db info`."""
+        return make_url(self.url).render_as_string(hide_password=True)
+
     def dispose(self) -> None:
         """Close every pooled connection (before copying or deleting the file)."""
         self.engine.dispose()
 
     def __repr__(self) -> str:
-        return f"Database({make_url(self.url).render_as_string(hide_password=True)!r})"
+        return f"Database({self.display_url!r})"
 
 
 def create_db_engine(url: str, **kwargs: Any) -> Engine:
@@ -169,7 +174,7 @@ def open_database(
     except OperationalError as exc:
         engine.dispose()
         raise DatabaseError(
-            f"The database at {db!r} cannot be opened; check that the file or server is "
+            f"The database {db.display_url} cannot be opened; check that the file or server is "
             "reachable and that you may write to it.",
             details=str(exc),
         ) from exc
