@@ -13,6 +13,8 @@ run; the estimator's frames per second with decoding overlapped.
 from __future__ import annotations
 
 import argparse
+import os
+import statistics
 import sys
 import time
 import warnings
@@ -43,6 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     people = 0
     decode_wait = 0.0
+    per_frame: list[float] = []
     with FrameSource(args.clip, max_long_side=args.long_side) as source:
         frames = iter(source)
         n = 0
@@ -54,7 +57,9 @@ def main(argv: list[str] | None = None) -> int:
             except StopIteration:
                 break
             decode_wait += time.perf_counter() - t0
+            t1 = time.perf_counter()
             people += len(estimator.estimate(frame, index))
+            per_frame.append(time.perf_counter() - t1)
             n += 1
         wall = time.perf_counter() - t_start
         size = source.size
@@ -71,7 +76,11 @@ def main(argv: list[str] | None = None) -> int:
           f"({c['landmark_runs']} runs, {1000 * t['landmarks'] / max(1, c['landmark_runs']):.2f} "
           "ms per person)")
     print(f"postprocess      ms/frame   {1000 * t['postprocess'] / n:.2f}")
+    print(f"estimate median  ms/frame   {1000 * statistics.median(per_frame):.2f}")
     print(f"total            ms/frame   {1000 * wall / n:.2f}   = {n / wall:.1f} fps")
+    if hasattr(os, "getloadavg"):
+        print(f"load average (1 min) {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores "
+              "(other work on the machine slows every figure)")
     estimator.close()
     return 0
 

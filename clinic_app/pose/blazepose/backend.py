@@ -39,6 +39,11 @@ from clinic_app.pose.models import WHEEL_VERSION, verify_model_files
 
 STATE_VERSION = 1
 
+#: A region smaller than this (px) holds no usable person; one larger than this many frame
+#: sides has lost its person (both only guard against degenerate landmark output).
+MIN_REGION_PX = 8.0
+MAX_REGION_FACTOR = 4.0
+
 #: BlazePose 33: each joint's left/right counterpart (nose and mouth centre map to themselves)
 FLIP_INDEX = np.array(
     [0, 4, 5, 6, 1, 2, 3, 8, 7, 10, 9, 12, 11, 14, 13, 16, 15, 18, 17, 20, 19, 22, 21,
@@ -233,7 +238,12 @@ class BlazePoseEstimator:
         for followed in self._followed:
             result = self.landmarks.run(frame_bgr, followed.region)
             self.counts["landmark_runs"] += 1
-            if result.pose_score < self.min_pose_score:
+            nxt = result.next_region
+            degenerate = not (
+                np.isfinite([nxt.cx, nxt.cy, nxt.size, nxt.rotation]).all()
+                and MIN_REGION_PX <= nxt.size <= MAX_REGION_FACTOR * max(width, height)
+            )
+            if result.pose_score < self.min_pose_score or degenerate:
                 # Someone followed until now is lost: look again next frame. A detection that
                 # the landmark model rejects at once was a false alarm and asks for nothing.
                 if followed.region_id < first_new:
