@@ -117,3 +117,19 @@ def test_migrations_ship_inside_the_package():
     assert migrate.MIGRATIONS_DIR.is_relative_to(pkg)
     assert (migrate.MIGRATIONS_DIR / "__init__.py").is_file()
     assert (migrate.MIGRATIONS_DIR / "versions" / "__init__.py").is_file()
+
+
+def test_alembic_command_line_from_the_repository_root(tmp_path):
+    """Developers run `alembic` at the root (alembic.ini); `alembic check` compares models."""
+    import subprocess
+    import sys
+
+    from tests.conftest import REPO_ROOT
+
+    env = {**os.environ, "CLINIC_DB_URL": f"sqlite:///{(tmp_path / 'dev.sqlite3').as_posix()}"}
+    alembic = [sys.executable, "-m", "alembic", "-c", str(REPO_ROOT / "alembic.ini")]
+    for args in (["upgrade", "head"], ["check"], ["current"]):
+        result = subprocess.run([*alembic, *args], capture_output=True, text=True, env=env,
+                                cwd=tmp_path, timeout=120)
+        assert result.returncode == 0, result.stderr
+    assert migrate.head_revision() in result.stdout
