@@ -227,3 +227,20 @@ def test_a_person_without_a_readable_camera_gets_nan_not_a_crash() -> None:
     placer = make_placer("metric-height", intrinsics=K_640)
     assert placer.body_scale([lost], [1.20])[0] == 1.0
     np.testing.assert_allclose(placer.place([lost], [1.20], (640, 480))[0], t, atol=1e-6)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    tx=st.floats(-1.0, 1.0, **finite),
+    ty=st.floats(-0.5, 1.0, **finite),
+    tz=st.floats(1.2, 4.0, **finite),
+    height=st.floats(0.8, 2.0, **finite),
+    model_height=st.floats(1.4, 1.9, **finite),
+)
+def test_metric_height_recovers_any_placement_without_noise(
+    tx: float, ty: float, tz: float, height: float, model_height: float
+) -> None:
+    t = np.array([tx, ty, tz])
+    person = weak_perspective_person(_scaled(height), t, K_640, joints_model=_scaled(model_height))
+    got = make_placer("metric-height", intrinsics=K_640).place([person], [height], (640, 480))[0]
+    np.testing.assert_allclose(got, t, atol=1e-6)
