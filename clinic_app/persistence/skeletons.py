@@ -1,0 +1,244 @@
+"""Tracked people of a run and their skeleton series, chunk by chunk."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from sqlalchemy import delete, select
+from sqlalchemy.orm import Session
+
+from clinic_app.domain.errors import DatabaseError, InvalidInput, NotFound
+from clinic_app.domain.skeleton import RoleCue, SkeletonSeries, TrackChunk, TrackInfo
+from clinic_app.persistence import audit, codec, convert
+from clinic_app.persistence import models as m
+from clinic_app.persistence.runs import resume_state_json, run_row
+
+if TYPE_CHECKING:
+    from clinic_app.persistence.database import Database
+
+#: Roles a track can be given (the domain's patient roles plus "unknown").
+TRACK_ROLES = ("child", "therapist", "unknown")
+
+
+def _validated(chunk: TrackChunk, frame_start: int, frame_stop: int) -> codec.ChunkArrays:
+    """The chunk's arrays as stored dtypes, or InvalidInput saying what is wrong with them."""
+    arrays = codec.ChunkArrays(
+        frames=np.asarray(chunk.frames, dtype=np.int32),
+        joints_3d=np.asarray(chunk.joints_3d, dtype=np.float32),
+        keypoints_2d=np.asarray(chunk.keypoints_2d, dtype=np.float32),
+        confidences=np.asarray(chunk.confidences, dtype=np.float32),
+        boxes=np.asarray(chunk.boxes, dtype=np.float32),
+        valid=np.asarray(chunk.valid, dtype=bool),
+    )
+    try:
+        n, _ = codec.check_shapes(arrays)
+    except ValueError as exc:
+        raise InvalidInput(
+            f"Track {chunk.track_id}'s skeleton chunk is malformed: {exc}; nothing was stored."
+        ) from exc
+    f = arrays.frames
+    if n and (f[0] < frame_start or f[-1] >= frame_stop or np.any(np.diff(f) <= 0)):
+        raise InvalidInput(
+            f"Track {chunk.track_id}'s frames must rise strictly within [{frame_start}, "
+            f"{frame_stop}); nothing was stored."
+        )
+    if chunk.role not in TRACK_ROLES:
+        raise InvalidInput(f"Track role must be one of {', '.join(TRACK_ROLES)}, not {chunk.role!r}.")
+    return arrays
+
+
+class SkeletonRepository:
+    """Tracked people of a run and their skeleton series, stored in chunks of frames."""
+
+    def __init__(self, db: Database, *, codec_name: str = codec.CODEC_RAW) -> None:
+        self.db = db
+        self.codec_name = codec_name
+
+    def commit_chunk(
+        self,
+        run_id: int,
+        frame_start: int,
+        frame_stop: int,
+        tracks: Sequence[TrackChunk],
+        resume_state: Mapping[str, Any] | None,
+    ) -> None:
+        """Store frames [frame_start, frame_stop) of every track and the run's progress, at once.
+
+        Refuses (DatabaseError, nothing stored) unless the run's frames_done == frame_start, so
+        no frame is stored twice and none is skipped; a malformed track gives InvalidInput and
+        nothing of the chunk is kept.
+        """
+        if frame_stop <= frame_start:
+            raise InvalidInput(f"A chunk must cover at least one frame ({frame_start}..{frame_stop}).")
+        state = resume_state_json(resume_state)
+        encoded = []
+        for chunk in tracks:
+            arrays = _validated(chunk, frame_start, frame_stop)
+            encoded.append((chunk, arrays, codec.encode(arrays, self.codec_name)))
+        with self.db.session() as s:
+            run = run_row(s, run_id, lock=True)
+            if run.frames_done != frame_start:
+                raise DatabaseError(
+                    f"Run {run_id} has {run.frames_done} frames stored, so the next chunk must "
+                    f"start there, not at frame {frame_start}; nothing was stored."
+                )
+            existing = {
+                t.track_id: t for t in s.scalars(select(m.TrackRow).where(m.TrackRow.run_id == run_id))
+            }
+            for chunk, arrays, payload in encoded:
+                row = existing.get(chunk.track_id)
+                if row is None:
+                    row = m.TrackRow(
+                        run_id=run_id,
+                        track_id=chunk.track_id,
+                        convention=chunk.convention,
+                        joint_count=arrays.n_joints,
+                        frames_valid=0,
+                        has_filtered=False,
+                    )
+                    s.add(row)
+                    existing[chunk.track_id] = row
+                elif row.joint_count != arrays.n_joints or row.convention != chunk.convention:
+                    raise InvalidInput(
+                        f"Track {chunk.track_id} was stored as {row.convention} with "
+                        f"{row.joint_count} joints; this chunk has {chunk.convention} with "
+                        f"{arrays.n_joints}. Nothing was stored."
+                    )
+                row.role = chunk.role
+                row.role_cue = str(chunk.role_cue)
+                if chunk.filtered:
+                    row.has_filtered = True
+                else:
+                    row.frames_valid = int(row.frames_valid or 0) + int(arrays.valid.sum())
+                s.flush()
+                s.add(
+                    m.SkeletonChunkRow(
+                        track_pk=row.id,
+                        filtered=bool(chunk.filtered),
+                        frame_start=frame_start,
+                        n_frames=arrays.n_frames,
+                        n_joints=arrays.n_joints,
+                        dtype="float32",
+                        codec=self.codec_name,
+                        payload=payload,
+                    )
+                )
+            run.frames_done = frame_stop
+            run.resume_state = state
+
+    def update_track_roles(self, run_id: int, roles: Mapping[int, tuple[str, str]]) -> None:
+        """The automatic roles (track_id -> (role, cue)); a manual override still wins on read."""
+        with self.db.session() as s:
+            rows = {
+                t.track_id: t for t in s.scalars(select(m.TrackRow).where(m.TrackRow.run_id == run_id))
+            }
+            for track_id, (role, cue) in roles.items():
+                if track_id not in rows:
+                    raise NotFound(f"Run {run_id} has no track {track_id}.")
+                if role not in TRACK_ROLES:
+                    raise InvalidInput(f"Track role must be one of {', '.join(TRACK_ROLES)}.")
+                rows[track_id].role = role
+                rows[track_id].role_cue = str(RoleCue(cue))
+
+    def set_manual_role(self, run_id: int, track_id: int, role: str | None) -> TrackInfo:
+        """The user's role for a track (None removes the override); audited for the child."""
+        if role is not None and role not in TRACK_ROLES:
+            raise InvalidInput(f"A person's role must be one of {', '.join(TRACK_ROLES)}.")
+        with self.db.session() as s:
+            row = self._track_row(s, run_id, track_id)
+            before = convert.track(row)
+            row.manual_role = role
+            s.flush()
+            after = convert.track(row)
+            child_code = s.scalar(
+                select(m.PatientRow.code)
+                .join(m.SessionRow, m.SessionRow.child_id == m.PatientRow.id)
+                .join(m.RecordingRow, m.RecordingRow.session_id == m.SessionRow.id)
+                .join(m.RunRow, m.RunRow.recording_id == m.RecordingRow.id)
+                .where(m.RunRow.id == run_id)
+            )
+            audit.record(
+                s, entity="track_role", entity_id=row.id, action="update",
+                patient_code=child_code, before=before, after=after,
+            )
+            return after
+
+    def tracks(self, run_id: int) -> list[TrackInfo]:
+        with self.db.session(write=False) as s:
+            run_row(s, run_id)
+            rows = s.scalars(
+                select(m.TrackRow).where(m.TrackRow.run_id == run_id).order_by(m.TrackRow.track_id)
+            )
+            return [convert.track(r) for r in rows]
+
+    def load_series(self, run_id: int, track_id: int, *, filtered: bool = False) -> SkeletonSeries:
+        """One track's whole series, chunks concatenated in frame order."""
+        with self.db.session(write=False) as s:
+            row = self._track_row(s, run_id, track_id)
+            return self._series(s, row, filtered)
+
+    def load_run_series(self, run_id: int, *, filtered: bool = False) -> list[SkeletonSeries]:
+        """Every track of a run (with filtered=True, those that have a filtered series)."""
+        with self.db.session(write=False) as s:
+            run_row(s, run_id)
+            rows = s.scalars(
+                select(m.TrackRow).where(m.TrackRow.run_id == run_id).order_by(m.TrackRow.track_id)
+            ).all()
+            return [self._series(s, r, filtered) for r in rows if r.has_filtered or not filtered]
+
+    def delete_run(self, run_id: int) -> None:
+        """A run, its tracks and all their chunks."""
+        with self.db.session() as s:
+            run_row(s, run_id)
+            track_pks = select(m.TrackRow.id).where(m.TrackRow.run_id == run_id)
+            s.execute(delete(m.SkeletonChunkRow).where(m.SkeletonChunkRow.track_pk.in_(track_pks)))
+            s.execute(delete(m.TrackRow).where(m.TrackRow.run_id == run_id))
+            s.execute(delete(m.RunRow).where(m.RunRow.id == run_id))
+
+    @staticmethod
+    def _track_row(s: Session, run_id: int, track_id: int) -> m.TrackRow:
+        row = s.scalars(
+            select(m.TrackRow).where(m.TrackRow.run_id == run_id, m.TrackRow.track_id == track_id)
+        ).one_or_none()
+        if row is None:
+            raise NotFound(f"Run {run_id} has no tracked person {track_id}.")
+        return row
+
+    @staticmethod
+    def _series(s: Session, row: m.TrackRow, filtered: bool) -> SkeletonSeries:
+        fps = s.scalar(
+            select(m.RecordingRow.fps)
+            .join(m.RunRow, m.RunRow.recording_id == m.RecordingRow.id)
+            .where(m.RunRow.id == row.run_id)
+        )
+        chunks = s.execute(
+            select(
+                m.SkeletonChunkRow.payload,
+                m.SkeletonChunkRow.codec,
+                m.SkeletonChunkRow.n_frames,
+                m.SkeletonChunkRow.n_joints,
+            )
+            .where(m.SkeletonChunkRow.track_pk == row.id, m.SkeletonChunkRow.filtered == filtered)
+            .order_by(m.SkeletonChunkRow.frame_start)
+        ).all()
+        arrays = codec.concatenate(
+            [codec.decode(p, c, n, j) for p, c, n, j in chunks], int(row.joint_count)
+        )
+        info = convert.track(row)
+        return SkeletonSeries(
+            run_id=row.run_id,
+            track_id=row.track_id,
+            role=info.role,
+            convention=row.convention,
+            frames=arrays.frames.astype(np.int32, copy=False),
+            joints_3d=arrays.joints_3d,
+            keypoints_2d=arrays.keypoints_2d,
+            confidences=arrays.confidences,
+            boxes=arrays.boxes,
+            valid=arrays.valid,
+            fps=float(fps) if fps else 30.0,
+            filtered=filtered,
+            role_cue=info.role_cue,
+        )
