@@ -89,3 +89,19 @@ def test_tiles_cover_the_frame_with_overlap():
     windows = detection_windows(width, height)
     assert windows[0] == Window.letterboxed(width, height) and len(windows) == len(tiles) + 1
     assert detection_windows(width, height, tiles=False) == windows[:1]
+
+
+def test_heatmap_refinement_moves_points_to_the_local_peak():
+    from clinic_app.pose.blazepose.landmarks import refine_from_heatmap
+
+    heat = np.full((64, 64, 3), -20.0)
+    heat[30, 40, 0] = 20.0  # one sharp peak at column 40, row 30 for joint 0
+    heat[10:13, 10:13, 1] = 0.0  # joint 1: peak only 0.5 ... still refined
+    heat[50, 50, 2] = -1.0  # joint 2: peak below 0.5 -> unchanged
+    points = np.array([[41.2 / 64, 31.7 / 64], [11.5 / 64, 11.5 / 64], [50.5 / 64, 50.5 / 64]])
+    out = refine_from_heatmap(points, heat)
+    np.testing.assert_allclose(out[0], [40 / 64, 30 / 64], atol=1e-6)
+    np.testing.assert_allclose(out[1], [11 / 64, 11 / 64], atol=1e-6)
+    np.testing.assert_allclose(out[2], points[2])
+    off = np.array([[1.5, 0.5], [0.5, 0.5], [0.5, 0.5]])  # joint 0 off the heatmap
+    assert refine_from_heatmap(off, heat)[0].tolist() == [1.5, 0.5]

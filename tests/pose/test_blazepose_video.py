@@ -101,6 +101,21 @@ def test_factory_knows_blazepose_and_refuses_unknown_names():
         create_estimator("openpose")
 
 
+def test_backend_offers_the_estimator_interface():
+    from clinic_app.pose.base import PoseEstimator
+
+    estimator = _estimator()
+    assert isinstance(estimator, PoseEstimator)
+    assert estimator.name == "blazepose" and estimator.convention == "blazepose33"
+    json.dumps(estimator.get_state())
+    json.dumps(estimator.parameters)
+    with pytest.raises(InvalidInput, match="8-bit colour image"):
+        estimator.estimate(np.zeros((64, 64), np.uint8), 0)
+    assert estimator.estimate(np.zeros((480, 640, 3), np.uint8), 0) == []
+    assert set(estimator.timings) >= {"detect", "landmarks"}
+    estimator.close()
+
+
 def test_missing_model_files_stop_the_backend_with_the_fix(tmp_path):
     with pytest.raises(ModelFilesMissing, match="clinic-app models install"):
         create_estimator("blazepose", models_dir=tmp_path)

@@ -51,27 +51,35 @@ class LandmarkResult:
 def refine_from_heatmap(points_norm: np.ndarray, heatmap_logits: np.ndarray) -> np.ndarray:
     """(J, 2) crop-normalised points moved to the heatmap's local centre of mass (mediapipe rule).
 
-    heatmap_logits: (64, 64, >=J). Points whose 7 x 7 neighbourhood peaks below 0.5 stay put.
+    heatmap_logits: (64, 64, >=J). For joint j the 7 x 7 cells around its predicted cell (cut at
+    the heatmap border) are weighted by sigmoid(logit); where their peak is below 0.5, or the
+    point lies off the heatmap, the point stays put. Positions are cell index / 64, as mediapipe
+    writes them.
     """
     size_h, size_w = heatmap_logits.shape[:2]
+    n = points_norm.shape[0]
     half = (HEATMAP_KERNEL - 1) // 2
-    out = points_norm.copy()
-    cols = (points_norm[:, 0] * size_w).astype(np.int64)
-    rows = (points_norm[:, 1] * size_h).astype(np.int64)
+    cols = np.floor(points_norm[:, 0] * size_w).astype(np.int64)
+    rows = np.floor(points_norm[:, 1] * size_h).astype(np.int64)
+    inside = (cols >= 0) & (cols < size_w) & (rows >= 0) & (rows < size_h)
     offsets = np.arange(-half, half + 1)
-    for j in range(points_norm.shape[0]):
-        c, r = cols[j], rows[j]
-        if not (0 <= c < size_w and 0 <= r < size_h):
-            continue
-        rr = r + offsets
-        cc = c + offsets
-        rr = rr[(rr >= 0) & (rr < size_h)]
-        cc = cc[(cc >= 0) & (cc < size_w)]
-        patch = _sigmoid(heatmap_logits[rr[:, None], cc[None, :], j].astype(np.float64))
-        total = patch.sum()
-        if patch.max() >= HEATMAP_MIN_CONFIDENCE and total > 0:
-            out[j, 0] = (patch.sum(axis=0) @ cc) / size_w / total
-            out[j, 1] = (patch.sum(axis=1) @ rr) / size_h / total
+    rr = rows[:, None] + offsets  # (J, 7)
+    cc = cols[:, None] + offsets
+    valid = ((rr >= 0) & (rr < size_h))[:, :, None] & ((cc >= 0) & (cc < size_w))[:, None, :]
+    patch = heatmap_logits[
+        np.clip(rr, 0, size_h - 1)[:, :, None],
+        np.clip(cc, 0, size_w - 1)[:, None, :],
+        np.arange(n)[:, None, None],
+    ].astype(np.float64)
+    conf = np.where(valid, _sigmoid(patch), 0.0)  # (J, 7, 7)
+    total = conf.sum(axis=(1, 2))
+    ok = inside & (conf.max(axis=(1, 2)) >= HEATMAP_MIN_CONFIDENCE) & (total > 0)
+    safe = np.where(total > 0, total, 1.0)
+    col_mean = (conf.sum(axis=1) * cc).sum(axis=1) / safe
+    row_mean = (conf.sum(axis=2) * rr).sum(axis=1) / safe
+    out = points_norm.copy()
+    out[ok, 0] = col_mean[ok] / size_w
+    out[ok, 1] = row_mean[ok] / size_h
     return out
 
 
