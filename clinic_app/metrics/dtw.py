@@ -31,10 +31,16 @@ def dtw_distance(a: np.ndarray, b: np.ndarray, band: int | None = None) -> float
     cost = np.full((n + 1, m + 1), inf)
     steps = np.zeros((n + 1, m + 1))
     cost[0, 0] = 0.0
+    # the band's columns of every row, and all local costs at once (one numpy call, not n)
+    centres = np.rint(np.arange(1, n + 1) * m / n).astype(np.int64)
+    los = np.maximum(1, centres - w)
+    his = np.minimum(m, centres + w)
+    offsets = np.arange(int((his - los).max()) + 1)
+    cols = np.minimum(los[:, None] + offsets[None, :], m)
+    local_all = np.sqrt(np.sum((a[:, None, :] - b[cols - 1]) ** 2, axis=2))
     for i in range(1, n + 1):
-        centre = int(round(i * m / n))
-        lo, hi = max(1, centre - w), min(m, centre + w)
-        local = np.linalg.norm(a[i - 1] - b[lo - 1: hi], axis=1)
+        lo, hi = int(los[i - 1]), int(his[i - 1])
+        local = local_all[i - 1, : hi - lo + 1]
         diag, up = cost[i - 1, lo - 1: hi], cost[i - 1, lo: hi + 1]
         diag_steps, up_steps = steps[i - 1, lo - 1: hi], steps[i - 1, lo: hi + 1]
         best = np.where(diag <= up, diag, up)

@@ -11,7 +11,7 @@ RESAMPLE_HZ) is compared with the therapist's:
    per-step angle difference in degrees (0 for identical movement).
 
 Both anatomical (left with left) and mirrored (child's left with therapist's right, facing each
-other) pairings are tried and the closer is kept. Session value: median over segments.
+other) pairings are tried at their best lags and the closer is warped. Session value: median over segments.
 References: DTW for imitation assessment as in Calinon & Billard (2007, HRI) and in
 robot-assisted autism therapy studies (e.g. Guneysu Ozgur et al. 2020).
 """
@@ -110,13 +110,16 @@ def segment_imitation(child: np.ndarray, therapist: np.ndarray, fs: float, start
     max_lag = int(round(MAX_LAG_S * fs))
     band = max(1, int(round(BAND_S * fs)))
     min_overlap = max(2, child.shape[0] // 2)
-    results = []
+    # The pairing (anatomical or mirrored) is chosen on the lag search's distance, which is
+    # cheap; only the chosen pairing is warped.
+    lags = []
     for mirrored in (False, True):
         c = _mirror(child) if mirrored else child
-        lag, _ = best_lag(c, therapist, max_lag, min_overlap)
-        ca, ta = _aligned(c, therapist, lag)
-        results.append((dtw_distance(ca, ta, band=band), lag, mirrored))
-    dist, lag, mirrored = min(results, key=lambda r: (np.nan_to_num(r[0], nan=np.inf), r[2]))
+        lag, dist = best_lag(c, therapist, max_lag, min_overlap)
+        lags.append((dist, mirrored, lag, c))
+    _, mirrored, lag, c = min(lags, key=lambda r: (r[0], r[1]))
+    ca, ta = _aligned(c, therapist, lag)
+    dist = dtw_distance(ca, ta, band=band)
     return SegmentImitation(start_s, start_s + child.shape[0] / fs, lag / fs, dist, mirrored)
 
 

@@ -1,0 +1,102 @@
+"""`clinic-app bench report`: a child's progress report over 20 processed sessions.
+
+Builds a fresh SQLite clinic database (migrated by Alembic) with one child, one therapist and
+20 monthly sessions, each with a recording whose skeleton series (two people, blazepose33, the
+synthetic play of bench metrics) are committed through the SkeletonRepository, then times
+services.reports.export_report end to end: loading every series, computing every measure,
+fitting the trends and drawing the PDF. Target (issue 4): under 15 s for 20 sessions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import hashlib
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+DESCRIPTION = "PDF progress report over 20 sessions (target < 15 s)"
+TARGET_S = 15.0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--sessions", type=int, default=20)
+    parser.add_argument("--minutes", type=float, default=10.0,
+                        help="length of each session's recording (default 10)")
+    parser.add_argument("--fps", type=float, default=30.0)
+    parser.add_argument("--lang", choices=("en", "pt"), default="en")
+    parser.add_argument("-o", "--output", type=Path,
+                        help="keep the PDF here (default: a temporary file)")
+
+
+def _populate(db, sessions: int, minutes: float, fps: float) -> None:
+    from clinic_app.benchmarks.metrics import synthetic_session
+    from clinic_app.domain.skeleton import RoleCue, TrackChunk
+    from clinic_app.persistence import records as stored
+    from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+    from clinic_app.services import records
+
+    records.register_patient(db, "C001", "child", birth_year_month="2020-05")
+    records.add_height(db, "C001", "2025-01-15", 1.05)
+    records.register_patient(db, "T01", "therapist")
+    runs, skeletons = RunRepository(db), SkeletonRepository(db)
+    first = dt.date(2025, 1, 20)
+    for k in range(sessions):
+        session = records.create_session(db, "C001", "T01", first + dt.timedelta(days=30 * k),
+                                         activity="imitation game")
+        series, n = synthetic_session(minutes, fps, seed=k)
+        with db.session() as s:  # a recording row as import_recording would write it
+            rec = stored.insert_recording(
+                s, session_id=session.id, file_path=f"/bench/session{k:02d}.mp4",
+                sha256=hashlib.sha256(f"bench-{k}".encode()).hexdigest(), fps=fps,
+                frame_count=n, width=1280, height=720, duration_s=n / fps)
+        run = runs.create_run(rec.id, "blazepose", "0.10.14", "crmh-p", {"placement": {
+            "method": "crmh-p", "mu": 2.0, "focal_model": {
+                "id": None, "name": "Santos et al. (paper)", "slope": 164.47,
+                "intercept": 135.23}}})
+        runs.set_status(run.id, "running")
+        chunks = []
+        for person in series:
+            keep = np.flatnonzero(person.valid)
+            chunks.append(TrackChunk(
+                track_id=person.track_id, role=person.role, role_cue=RoleCue.SUIT,
+                convention=person.convention, frames=keep.astype(np.int32),
+                joints_3d=person.joints_3d[keep], keypoints_2d=person.keypoints_2d[keep],
+                confidences=person.confidences[keep], boxes=person.boxes[keep],
+                valid=np.ones(keep.size, bool)))
+        skeletons.commit_chunk(run.id, 0, n, chunks, None)
+        runs.set_status(run.id, "done")
+
+
+def run(args: argparse.Namespace) -> int:
+    from clinic_app.persistence.database import open_database
+    from clinic_app.reports.pdf import write_report_pdf
+    from clinic_app.services.reports import build_report_data
+
+    with tempfile.TemporaryDirectory() as tmp:
+        db = open_database(Path(tmp) / "bench.sqlite3")
+        t0 = time.perf_counter()
+        _populate(db, args.sessions, args.minutes, args.fps)
+        setup = time.perf_counter() - t0
+        out = args.output or Path(tmp) / "report.pdf"
+        write_report_pdf  # noqa: B018 - imported before timing, as the GUI has it loaded
+        t0 = time.perf_counter()
+        data = build_report_data(db, "C001", lang=args.lang)
+        t1 = time.perf_counter()
+        write_report_pdf(data, out)
+        t2 = time.perf_counter()
+        from pypdf import PdfReader
+
+        pages = len(PdfReader(str(out)).pages)
+        size_kb = out.stat().st_size / 1024
+        db.dispose()
+    frames = int(round(args.minutes * 60 * args.fps))
+    print(f"history: {args.sessions} sessions x {args.minutes:g} min at {args.fps:g} fps "
+          f"({frames} frames x 2 people each); set-up {setup:.1f} s (not timed)")
+    print(f"load series + all measures + trends: {t1 - t0:.2f} s")
+    print(f"PDF (charts, snapshots, layout): {t2 - t1:.2f} s, {pages} pages, {size_kb:.0f} KB")
+    print(f"total: {t2 - t0:.2f} s (target < {TARGET_S:g} s for 20 sessions)")
+    return 0

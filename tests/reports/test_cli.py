@@ -1,0 +1,78 @@
+"""`clinic-app metrics` and `clinic-app report` against a real migrated database."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from clinic_app.cli import main
+from clinic_app.services.measures import child_measures
+from tests.reports.clinic_data import CHILD, register_people
+
+
+def _db_arg(db) -> list[str]:
+    return ["--db", db.url]
+
+
+def test_metrics_for_a_child_as_json_and_csv(history, tmp_path: Path, capsys) -> None:
+    db, days = history
+    out_csv = tmp_path / "m.csv"
+    assert main([*_db_arg(db), "metrics", "--child", CHILD, "--json", "--csv", str(out_csv)]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["date"] for r in rows] == [d.isoformat() for d in days]
+    expected = child_measures(db, CHILD)
+    for row, ref in zip(rows, expected, strict=True):
+        value = ref.measures.values["child.left_shoulder_abduction_peak"]
+        assert row["measures"]["child.left_shoulder_abduction_peak"] == pytest.approx(value)
+        assert row["frames"]["total"] == ref.recording.frame_count
+    assert rows[2]["quality"]["flags"] == ["low-coverage"]
+    with out_csv.open(encoding="utf-8") as fh:
+        table = list(csv.reader(fh))
+    assert len(table) == 1 + len(days)
+    header = table[0]
+    assert "child.left_shoulder_abduction_peak [deg]" in header and header[0] == "session_id"
+    col = header.index("coverage_child [%]")
+    assert float(table[3][col]) == pytest.approx(30.0)
+
+
+def test_metrics_table_for_a_session_and_date_filter(history, capsys) -> None:
+    db, days = history
+    session_id = child_measures(db, CHILD)[0].session.id
+    assert main([*_db_arg(db), "metrics", "--session", str(session_id)]) == 0
+    out = capsys.readouterr().out
+    assert "child.left_shoulder_abduction_peak" in out and days[0].isoformat() in out
+    assert main([*_db_arg(db), "metrics", "--child", CHILD, "--from", days[3].isoformat(),
+                 "--json"]) == 0
+    assert len(json.loads(capsys.readouterr().out)) == 2
+    assert main([*_db_arg(db), "metrics", "--child", CHILD, "--from", "03/2026"]) == 2
+    assert "not a date; write it as YYYY-MM-DD" in capsys.readouterr().err
+
+
+def test_report_command_writes_the_pdf(history, tmp_path: Path, capsys) -> None:
+    db, _ = history
+    out = tmp_path / "r.pdf"
+    code = main([*_db_arg(db), "report", CHILD, "--lang", "pt", "--paper", "letter",
+                 "--notes", "Boa evolução.\\nSegunda linha.", "-o", str(out)])
+    assert code == 0, capsys.readouterr().err
+    assert out.read_bytes().startswith(b"%PDF")
+    from pypdf import PdfReader
+
+    text = "".join(p.extract_text() for p in PdfReader(str(out)).pages)
+    assert "Boa evolução." in text and "Segunda linha." in text
+
+
+def test_report_of_empty_history_is_one_sentence_and_exit_2(database, tmp_path: Path,
+                                                            capsys) -> None:
+    register_people(database)
+    out = tmp_path / "none.pdf"
+    assert main([*_db_arg(database), "report", CHILD, "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("Error: There is nothing to report for C017 yet")
+    assert len(err.strip().splitlines()) == 1
+    assert not out.exists()
+    assert main([*_db_arg(database), "metrics", "--child", CHILD]) == 0
+    assert "No processed recording for C017 yet" in capsys.readouterr().out
+    assert main([*_db_arg(database), "metrics", "--child", "NOPE"]) == 2
