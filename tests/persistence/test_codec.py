@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from clinic_app.persistence import codec
 
@@ -57,3 +59,23 @@ def test_wrong_shapes_name_the_array():
     a.boxes = a.boxes[:, :3]
     with pytest.raises(ValueError, match="boxes"):
         codec.encode(a)
+
+
+@settings(max_examples=40, deadline=None)
+@given(n=st.integers(0, 40), j=st.integers(1, 40), seed=st.integers(0, 2**32 - 1),
+       name=st.sampled_from(codec.CODECS))
+def test_round_trip_any_bit_pattern(n, j, seed, name):
+    """Arbitrary float32 bits (NaN payloads, infinities, subnormals) come back unchanged."""
+    rng = np.random.default_rng(seed)
+
+    def bits(*shape: int) -> np.ndarray:
+        return rng.integers(0, 2**32, size=shape, dtype=np.uint32).view(np.float32)
+
+    a = codec.ChunkArrays(
+        frames=rng.integers(-2**31, 2**31 - 1, size=n, dtype=np.int32),
+        joints_3d=bits(n, j, 3), keypoints_2d=bits(n, j, 2), confidences=bits(n, j),
+        boxes=bits(n, 4), valid=rng.random(n) > 0.5,
+    )
+    b = codec.decode(codec.encode(a, name), name, n, j)
+    for field in ("frames", "joints_3d", "keypoints_2d", "confidences", "boxes", "valid"):
+        assert getattr(a, field).tobytes() == getattr(b, field).tobytes(), field
