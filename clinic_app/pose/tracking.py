@@ -12,7 +12,7 @@ Each frame's people are matched to the known tracks by the Hungarian method
 A track missed for up to `max_lost_s` seconds keeps its id and is matched again when the
 person reappears (a child hidden behind the therapist for a moment). The keypoint cue takes
 the smaller of the distances with and without a left/right flip, so that a swapped body is
-still matched to its own track; the swap is then undone (see `repair_swap`).
+still matched to its own track; `SwapRepair` (clinic_app.pose.swaps) then undoes the swap.
 
 The whole state is plain JSON (`get_state`/`set_state`), so that a run interrupted between
 two committed chunks resumes with exactly the same ids and decisions. Arrays are kept in
@@ -69,18 +69,16 @@ def flip_permutation(pairs: tuple[tuple[int, int], ...], n_joints: int) -> np.nd
 
 
 def repair_swap(person: PersonFrame, perm: np.ndarray) -> None:
-    """Undo a whole-body left/right swap of `person` in place.
+    """Undo a whole-body left/right swap of `person` in place: every joint takes its partner's label.
 
-    The 2D keypoints and confidences exchange labels. The 3D body of a swapped estimate is a
-    consistent body facing the other way (its left where the image shows the right); relabelling
-    alone would leave a mirror image, so the root-relative depth is negated as well, which with
-    the relabelling is a proper rotation of the body about the vertical axis.
+    The 2D keypoints, confidences and 3D joints are relabelled alike. On real video
+    (single_cam02.mp4 against its reference) the relabelled 3D body of a swapped frame was
+    closer to the neighbouring correct frames than the relabelled body mirrored in depth, so
+    the depth is left as the estimator gave it.
     """
     person.keypoints_2d = np.asarray(person.keypoints_2d)[perm].copy()
     person.confidences = np.asarray(person.confidences)[perm].copy()
-    joints = np.asarray(person.joints_3d)[perm].copy()
-    joints[:, 2] = -joints[:, 2]
-    person.joints_3d = joints
+    person.joints_3d = np.asarray(person.joints_3d)[perm].copy()
 
 
 def box_iou(a: np.ndarray, b: np.ndarray) -> float:
@@ -159,9 +157,6 @@ class TrackerParams:
     max_lost_s: float = 3.0
     lost_growth_per_s: float = 1.0  # keypoint allowance grows by this many box sizes per second
     min_new_score: float = 0.5  # a detection weaker than this does not start a track
-    swap_ratio: float = 0.5  # flipped distance below this fraction of the plain one: swapped
-    min_swap_distance: float = 0.05  # and the plain distance above this (box sizes)
-    swap_max_gap_frames: int = 5  # swaps are judged only against a recent pose
     appearance_rate: float = 0.1  # how fast the appearance model follows (0..1 per frame)
 
     def as_dict(self) -> dict[str, float]:
@@ -200,7 +195,7 @@ class _Track:
 
 @dataclass
 class Tracker:
-    """Gives each person a persistent `track_id` and repairs whole-body left/right swaps.
+    """Gives each person a persistent `track_id`, across short losses and left/right swaps.
 
     Call `update(frame_index, people, frame_bgr)` once per frame, in frame order.
     """
@@ -210,7 +205,6 @@ class Tracker:
     convention: str = "blazepose33"
     tracks: list[_Track] = field(default_factory=list)
     next_id: int = 0
-    swaps_repaired: int = 0
     _perm: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
@@ -263,24 +257,9 @@ class Tracker:
         cost = p.w_iou * (1.0 - box_iou(predicted, box)) + p.w_keypoints * nd + p.w_appearance * app
         return cost if cost <= p.max_cost else math.inf
 
-    def _is_swapped(self, track: _Track, person: PersonFrame, frame_index: int,
-                    perm: np.ndarray) -> bool:
-        p = self.params
-        if frame_index - track.last_frame > p.swap_max_gap_frames:
-            return False
-        kp = np.asarray(person.keypoints_2d, np.float64)
-        conf = np.asarray(person.confidences, np.float64)
-        paired = perm != np.arange(perm.shape[0])
-        d_plain = self._keypoint_distance(track, kp, conf * paired, None)
-        d_flip = self._keypoint_distance(track, kp, conf * paired, perm)
-        if math.isnan(d_plain) or math.isnan(d_flip):
-            return False
-        alpha = max(1.0, float(np.max(track.box[2:] - track.box[:2])))
-        return d_plain > p.min_swap_distance * alpha and d_flip < p.swap_ratio * d_plain
-
     def update(self, frame_index: int, people: list[PersonFrame],
                frame_bgr: np.ndarray | None = None) -> list[PersonFrame]:
-        """Set `track_id` on each person (in place), repair swaps, and return the people.
+        """Set `track_id` on each person (in place) and return the people.
 
         Detections too weak to start a track and not matched to one are dropped from the
         returned list (they would be a one-frame ghost in the stored series).
@@ -316,10 +295,6 @@ class Tracker:
         for i, person in enumerate(people):
             if i in matched:
                 track = self.tracks[matched[i]]
-                perm = self._permutation(np.asarray(person.keypoints_2d).shape[0])
-                if self._is_swapped(track, person, frame_index, perm):
-                    repair_swap(person, perm)
-                    self.swaps_repaired += 1
                 self._refresh(track, person, hists[i], frame_index)
             elif person.score >= p.min_new_score:
                 track = self._new_track(person, hists[i], frame_index)
@@ -363,7 +338,6 @@ class Tracker:
         """Everything needed to continue exactly where this tracker is, as plain JSON."""
         return {
             "version": _STATE_VERSION, "next_id": self.next_id,
-            "swaps_repaired": self.swaps_repaired,
             "tracks": [t.to_json() for t in self.tracks],
         }
 
@@ -372,5 +346,4 @@ class Tracker:
             raise InvalidInput("The saved tracking state is from another version; "
                                "process the recording again from the start.")
         self.next_id = int(state["next_id"])
-        self.swaps_repaired = int(state["swaps_repaired"])
         self.tracks = [_Track.from_json(d) for d in state["tracks"]]

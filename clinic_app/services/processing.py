@@ -32,6 +32,7 @@ from clinic_app.domain.skeleton import PersonFrame, TrackChunk
 from clinic_app.domain.task import TaskContext
 from clinic_app.pose.filtering import FilterParams, StreamFilter, gap_may_be_filled
 from clinic_app.pose.roles import RoleAssigner, RoleParams
+from clinic_app.pose.swaps import SwapRepair
 from clinic_app.pose.tracking import Tracker, TrackerParams
 
 if TYPE_CHECKING:
@@ -39,8 +40,9 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-#: Frames per committed chunk: at most this much work is redone after a crash.
-DEFAULT_CHUNK_FRAMES = 120
+#: Frames per committed chunk: at most this much work is redone after a crash. Left/right
+#: swaps are decided within a chunk (with votes carried over), so longer chunks decide better.
+DEFAULT_CHUNK_FRAMES = 240
 #: A chunk waits at most this many frames beyond chunk_frames for a short gap to close.
 MAX_CUT_DELAY_FRAMES = 120
 STAGES = ("decode", "detect", "landmarks", "tracking", "placement", "database")
@@ -159,6 +161,7 @@ class _Pipeline:
         self.tracker = Tracker(fps=fps, params=opts.tracker, convention=estimator.convention)
         self.roles = RoleAssigner(heights=ctx.heights, params=opts.roles, manual=ctx.manual)
         self.filter = StreamFilter(fps, opts.filter) if opts.filter is not None else None
+        self.swaps = SwapRepair(convention=estimator.convention)
         self.stored_tracks: set[int] = set()
         self.buffer: list[tuple[int, list[PersonFrame]]] = []
         self.last_seen: dict[int, int] = {}  # track -> last frame present (buffer or before)
@@ -171,7 +174,7 @@ class _Pipeline:
         return {
             "version": 1, "next_frame": next_frame,
             "estimator": self.estimator.get_state(), "tracker": self.tracker.get_state(),
-            "roles": self.roles.get_state(),
+            "roles": self.roles.get_state(), "swaps": self.swaps.get_state(),
             "filter": None if self.filter is None else self.filter.get_state(),
             "stored_tracks": sorted(self.stored_tracks),
             "last_seen": {str(k): v for k, v in self.last_seen.items()},
@@ -184,6 +187,7 @@ class _Pipeline:
         self.estimator.set_state(state["estimator"])
         self.tracker.set_state(state["tracker"])
         self.roles.set_state(state["roles"])
+        self.swaps.set_state(state["swaps"])
         if self.filter is not None and state.get("filter") is not None:
             self.filter.set_state(state["filter"])
         self.stored_tracks = {int(t) for t in state["stored_tracks"]}
@@ -246,6 +250,7 @@ class _Pipeline:
 
         t0 = time.perf_counter()
         start = self.run.frames_done
+        self.swaps.repair(self.buffer)
         decided = self.roles.decide()
         per_track: dict[int, dict[str, list[Any]]] = {}
         size = (int(self.ctx.recording.width), int(self.ctx.recording.height))

@@ -106,38 +106,6 @@ def test_weak_unmatched_detection_starts_no_track() -> None:
     assert out == [] and tracker.next_id == 0
 
 
-def test_whole_body_swap_is_detected_and_undone() -> None:
-    tracker = Tracker(fps=30.0)
-    for f in range(10):
-        tracker.update(f, [_person(100 + f, 100)])
-    truth = _person(110, 100)
-    swapped = _person(110, 100)
-    swapped.keypoints_2d = swapped.keypoints_2d[PERM]
-    swapped.confidences = swapped.confidences[PERM]
-    swapped.joints_3d = swapped.joints_3d[PERM] * np.array([1, 1, -1], np.float32)
-    tracker.update(10, [swapped])
-    assert swapped.track_id == 0
-    assert tracker.swaps_repaired == 1
-    np.testing.assert_allclose(swapped.keypoints_2d, truth.keypoints_2d)
-    np.testing.assert_allclose(swapped.joints_3d, truth.joints_3d)
-    # The next, unswapped frame is left alone.
-    nxt = _person(111, 100)
-    expected = nxt.keypoints_2d.copy()
-    tracker.update(11, [nxt])
-    assert tracker.swaps_repaired == 1
-    np.testing.assert_array_equal(nxt.keypoints_2d, expected)
-
-
-def test_side_view_jitter_is_not_taken_for_a_swap() -> None:
-    tracker = Tracker(fps=30.0)
-    rng = np.random.default_rng(3)
-    for f in range(40):
-        p = _person(100, 100)
-        p.keypoints_2d = p.keypoints_2d + rng.normal(0, 2.0, p.keypoints_2d.shape).astype(np.float32)
-        tracker.update(f, [p])
-    assert tracker.swaps_repaired == 0
-
-
 def _run(tracker: Tracker, frames: range) -> list[tuple[int, int | None, list[float]]]:
     red, blue = (30, 30, 220), (220, 60, 20)
     out = []
@@ -162,3 +130,15 @@ def test_state_round_trip_resumes_exactly() -> None:
     assert part1 + part2 == whole
     assert second.get_state() == json.loads(json.dumps(second.get_state()))
     assert {tid for _, tid, _ in whole} == {0, 1}
+
+
+def test_a_swapped_body_keeps_its_track() -> None:
+    tracker = Tracker(fps=30.0)
+    for f in range(10):
+        tracker.update(f, [_person(100 + f, 100), _person(500, 100)])
+    swapped = _person(110, 100)
+    swapped.keypoints_2d = swapped.keypoints_2d[PERM]
+    swapped.confidences = swapped.confidences[PERM]
+    other = _person(500, 100)
+    tracker.update(10, [other, swapped])
+    assert (swapped.track_id, other.track_id) == (0, 1)

@@ -1,0 +1,89 @@
+"""Whole-body left/right swaps: undone within a chain of one orientation, real turns kept."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from clinic_app.domain.skeleton import PersonFrame
+from clinic_app.pose.swaps import SwapRepair, orientation
+from clinic_app.pose.tracking import flip_permutation, left_right_pairs
+
+J = 33
+PERM = flip_permutation(left_right_pairs("blazepose33", J), J)
+
+
+def _person(facing: float, track_id: int = 0, swapped: bool = False) -> PersonFrame:
+    """A person whose shoulders and hips are `facing` box sizes apart in x (+: left on the right)."""
+    rng = np.random.default_rng(int(abs(facing) * 1000) + 7)
+    kp = rng.uniform(100, 300, (J, 2))
+    for a, b in left_right_pairs("blazepose33", J):
+        mid = kp[a, 0]
+        kp[a, 0], kp[b, 0] = mid + facing * 100, mid - facing * 100
+    joints = rng.normal(0, 0.3, (J, 3))
+    p = PersonFrame(
+        box_xyxy=np.array([100, 0, 300, 200], np.float32), keypoints_2d=kp.astype(np.float32),
+        confidences=np.linspace(0.5, 1.0, J).astype(np.float32),
+        joints_3d=joints.astype(np.float32), cam=np.array([1.0, 0, 0], np.float32),
+        track_id=track_id,
+    )
+    if swapped:
+        p.keypoints_2d, p.confidences, p.joints_3d = (
+            p.keypoints_2d[PERM], p.confidences[PERM], p.joints_3d[PERM])
+    return p
+
+
+def _facing_sequence() -> tuple[list[PersonFrame], list[PersonFrame]]:
+    """40 frames facing the camera with swapped runs; (estimates, truth)."""
+    swapped = set(range(12, 17)) | {25} | set(range(30, 33))
+    est = [_person(0.15, swapped=f in swapped) for f in range(40)]
+    truth = [_person(0.15) for _ in range(40)]
+    return est, truth
+
+
+def test_orientation_sign_follows_facing() -> None:
+    pairs = [(11, 12), (23, 24)]
+    assert orientation(_person(0.2), pairs) > 0.15
+    assert orientation(_person(0.2, swapped=True), pairs) < -0.15
+
+
+def test_swapped_runs_are_undone_with_their_3d_labels() -> None:
+    est, truth = _facing_sequence()
+    repair = SwapRepair()
+    assert repair.repair([(f, [p]) for f, p in enumerate(est)]) == 9
+    for p, t in zip(est, truth, strict=True):
+        np.testing.assert_array_equal(p.keypoints_2d, t.keypoints_2d)
+        np.testing.assert_array_equal(p.confidences, t.confidences)
+        np.testing.assert_array_equal(p.joints_3d, t.joints_3d)
+
+
+def test_a_real_turn_through_a_side_view_is_kept() -> None:
+    # Facing the camera, turning through a side view, then with the back to the camera.
+    facing = np.r_[np.full(15, 0.15), np.linspace(0.12, -0.12, 7), np.full(15, -0.15)]
+    est = [_person(float(m)) for m in facing]
+    before = [p.keypoints_2d.copy() for p in est]
+    assert SwapRepair().repair([(f, [p]) for f, p in enumerate(est)]) == 0
+    for p, b in zip(est, before, strict=True):
+        np.testing.assert_array_equal(p.keypoints_2d, b)
+
+
+def test_each_track_is_judged_on_its_own() -> None:
+    a = [_person(0.15, track_id=0, swapped=f in (5, 6)) for f in range(20)]
+    b = [_person(-0.15, track_id=1) for _ in range(20)]  # back to the camera all along
+    repair = SwapRepair()
+    assert repair.repair([(f, [a[f], b[f]]) for f in range(20)]) == 2
+    assert all(orientation(p, [(11, 12), (23, 24)]) < 0 for p in b)
+
+
+def test_chain_votes_carry_across_batches_through_json() -> None:
+    est, truth = _facing_sequence()
+    repair = SwapRepair()
+    for lo in range(0, 40, 10):
+        repair.repair([(f, [est[f]]) for f in range(lo, lo + 10)])
+        state = json.loads(json.dumps(repair.get_state()))
+        repair = SwapRepair()
+        repair.set_state(state)
+    assert repair.repaired == 9
+    for p, t in zip(est, truth, strict=True):
+        np.testing.assert_array_equal(p.keypoints_2d, t.keypoints_2d)
