@@ -44,6 +44,9 @@ class PersonFrame:
     # The backend's own id for the image region it follows between frames (stable while that
     # region is followed; None where the backend does not follow regions). Not a track id.
     region_id: int | None = None
+    # (H, W) float32 0..1: the person's silhouette in frame px, only from a backend asked for
+    # it (BlazePose with_segmentation=True); e.g. the person mask of the paper's Dice metric.
+    segmentation: np.ndarray | None = None
 
 
 @dataclass

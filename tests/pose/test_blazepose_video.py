@@ -246,3 +246,24 @@ def test_resumed_state_continues_bit_for_bit(tmp_path):
     assert sum(len(a) for a in out_resumed) >= 50  # people were there to compare
     with pytest.raises(InvalidInput, match="another version"):
         resumed.set_state({"version": 0})
+
+
+def test_segmentation_covers_the_person_and_not_the_background():
+    """Opt-in silhouettes: the man's mask holds his hips and not the empty floor far from him."""
+    estimator = _estimator(with_segmentation=True)
+    with FrameSource(shared_file("pose2sim/single_cam01.mp4"), max_long_side=LONG_SIDE) as source:
+        index, frame = next(iter(source))
+    people = estimator.estimate(frame, index)
+    estimator.close()
+    man = max(people, key=lambda p: np.ptp(p.keypoints_2d[:, 1]))
+    mask = man.segmentation
+    assert mask is not None and mask.shape == frame.shape[:2] and mask.dtype == np.float32
+    hx, hy = man.keypoints_2d[[23, 24]].mean(axis=0).round().astype(int)
+    assert mask[hy, hx] > 0.9
+    sx, sy = man.keypoints_2d[[11, 12]].mean(axis=0).round().astype(int)
+    assert mask[sy, sx] > 0.9
+    assert mask[-5:, :].max() < 0.1  # the bottom rows: the beam platform, far from him
+    area = (mask > 0.5).sum()
+    box = man.box_xyxy
+    assert 0.15 < area / ((box[2] - box[0]) * (box[3] - box[1])) < 1.0
+    assert _estimator().estimate(frame, 0)[0].segmentation is None  # off by default

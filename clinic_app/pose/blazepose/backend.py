@@ -32,7 +32,11 @@ from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.skeleton import PersonFrame
 from clinic_app.geometry.weak_perspective import fit_weak_perspective
 from clinic_app.pose.blazepose.detector import Detection, PoseDetector, Window
-from clinic_app.pose.blazepose.landmarks import LandmarkModel, LandmarkResult
+from clinic_app.pose.blazepose.landmarks import (
+    LandmarkModel,
+    LandmarkResult,
+    segmentation_to_frame,
+)
 from clinic_app.pose.blazepose.roi import Region, region_from_keypoints
 from clinic_app.pose.blazepose.tiling import TILE_FRACTION, TILE_OVERLAP, detection_windows
 from clinic_app.pose.models import WHEEL_VERSION, verify_model_files
@@ -66,6 +70,8 @@ class BlazePoseEstimator:
         a lost person triggers one at once.
     min_pose_score: pose-flag threshold below which a region counts as lost (mediapipe: 0.5).
     max_people: at most this many regions are followed (the highest detection scores win).
+    with_segmentation: also return each person's silhouette (PersonFrame.segmentation, frame
+        px, 0..1) from the landmark model's mask output; off by default (memory).
     """
 
     name = "blazepose"
@@ -87,6 +93,7 @@ class BlazePoseEstimator:
         same_person_distance: float = 0.1,
         duplicate_fraction: float = 0.5,
         refine_with_heatmap: bool = True,
+        with_segmentation: bool = False,
         num_threads: int = 2,
     ) -> None:
         if detect_interval < 1:
@@ -109,6 +116,7 @@ class BlazePoseEstimator:
         self.tile_overlap = float(tile_overlap)
         self.min_pose_score = float(min_pose_score)
         self.max_people = int(max_people)
+        self.with_segmentation = bool(with_segmentation)
         self.same_person_distance = float(same_person_distance)
         self.duplicate_fraction = float(duplicate_fraction)
         self._windows: dict[tuple[int, int], list] = {}
@@ -131,6 +139,7 @@ class BlazePoseEstimator:
             "same_person_distance": self.same_person_distance,
             "duplicate_fraction": self.duplicate_fraction,
             "refine_with_heatmap": self.landmarks.refine,
+            "with_segmentation": self.with_segmentation,
         }
 
     # -- state -------------------------------------------------------------------------------
@@ -236,7 +245,9 @@ class BlazePoseEstimator:
         results: list[tuple[_Followed, LandmarkResult]] = []
         kept: list[_Followed] = []
         for followed in self._followed:
-            result = self.landmarks.run(frame_bgr, followed.region)
+            result = self.landmarks.run(
+                frame_bgr, followed.region, with_segmentation=self.with_segmentation
+            )
             self.counts["landmark_runs"] += 1
             nxt = result.next_region
             degenerate = not (
@@ -256,6 +267,12 @@ class BlazePoseEstimator:
             kept.append(_Followed(followed.region_id, result.next_region))
         self._followed = kept
         out = [self._person(f.region_id, r) for f, r in people]
+        if self.with_segmentation:
+            for person, (followed, result) in zip(out, people, strict=True):
+                if result.segmentation is not None:
+                    person.segmentation = segmentation_to_frame(
+                        result.segmentation, followed.region, width, height
+                    )
         self.timings["detect"] += t1 - t0
         self.timings["landmarks"] += t2 - t1
         self.timings["postprocess"] += time.perf_counter() - t2

@@ -21,6 +21,7 @@ from clinic_app.pose.blazepose.roi import (
     Region,
     crop,
     crop_points_to_frame,
+    crop_to_frame_matrix,
     region_from_keypoints,
     rotate_xy,
 )
@@ -36,6 +37,18 @@ def _sigmoid(x: np.ndarray) -> np.ndarray:
     return 1.0 / (1.0 + np.exp(-np.clip(x, -80.0, 80.0)))
 
 
+def segmentation_to_frame(
+    logits: np.ndarray, region: Region, width: int, height: int
+) -> np.ndarray:
+    """(height, width) float32 0..1: the crop's segmentation logits laid back onto the frame."""
+    import cv2
+
+    prob = _sigmoid(logits.astype(np.float32)).astype(np.float32)
+    matrix = crop_to_frame_matrix(region, logits.shape[0])
+    return cv2.warpAffine(prob, matrix, (width, height), flags=cv2.INTER_LINEAR,
+                          borderMode=cv2.BORDER_CONSTANT, borderValue=0.0)
+
+
 @dataclass
 class LandmarkResult:
     """One person's landmarks from one region."""
@@ -46,6 +59,7 @@ class LandmarkResult:
     world: np.ndarray  # (33, 3) metres, hip-centred, camera axes (x right, y down, z forward)
     pose_score: float  # the pose flag, 0..1
     next_region: Region  # where to look in the next frame (from landmarks 33, 34)
+    segmentation: np.ndarray | None = None  # (256, 256) logits in the crop, when asked for
 
 
 def refine_from_heatmap(points_norm: np.ndarray, heatmap_logits: np.ndarray) -> np.ndarray:
@@ -96,10 +110,13 @@ class LandmarkModel:
         self._landmarks_out = by_shape[(NUM_LANDMARKS * 5,)]
         self._flag_out = by_shape[(1,)]
         self._heatmap_out = by_shape[(64, 64, NUM_LANDMARKS)]
+        self._segmentation_out = by_shape[(INPUT_SIZE, INPUT_SIZE, 1)]
         self._world_out = by_shape[(NUM_LANDMARKS * 3,)]
         self.refine = refine
 
-    def run(self, frame_bgr: np.ndarray, region: Region) -> LandmarkResult:
+    def run(
+        self, frame_bgr: np.ndarray, region: Region, *, with_segmentation: bool = False
+    ) -> LandmarkResult:
         import cv2
 
         patch = crop(frame_bgr, region, INPUT_SIZE, replicate=True)
@@ -122,6 +139,11 @@ class LandmarkModel:
             world=rotate_xy(world[:NUM_BODY].astype(np.float64), region.rotation),
             pose_score=flag,
             next_region=next_region,
+            segmentation=(
+                self._interpreter.get_tensor(self._segmentation_out)[0, :, :, 0].copy()
+                if with_segmentation
+                else None
+            ),
         )
 
     def close(self) -> None:
