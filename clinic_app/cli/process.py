@@ -25,7 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         help="how people are placed in 3D (default crmh-p)")
     parser.add_argument("--backend", default="blazepose", help="pose backend (default blazepose)")
     parser.add_argument("--max-long-side", type=int, metavar="PX",
-                        help="scale frames so their long side is at most PX (faster)")
+                        help="scale frames so their long side is at most PX (faster; 0: full size; "
+                        "default: the settings' processing size)")
     parser.add_argument("--max-frames", type=int, metavar="N", help="process only the first N frames")
     parser.add_argument("--chunk-frames", type=int, default=None, metavar="N",
                         help="frames per saved chunk (at most this much is redone after a crash)")
@@ -55,8 +56,10 @@ def _process(args: argparse.Namespace) -> int:
     from clinic_app.services import processing
 
     db = open_db(args)
-    opts = processing.ProcessingOptions(max_long_side=args.max_long_side,
-                                        max_frames=args.max_frames)
+    changes = {"max_frames": args.max_frames}
+    if args.max_long_side is not None:
+        changes["max_long_side"] = args.max_long_side or None
+    opts = processing.ProcessingOptions.from_settings(**changes)
     if args.no_filter:
         opts.filter = None
     kwargs = {"placement": args.placement, "backend": args.backend, "options": opts}

@@ -77,6 +77,23 @@ class ProcessingOptions:
     filter: FilterParams | None = field(default_factory=FilterParams)  # None: no filtered series
     estimator: dict[str, Any] = field(default_factory=dict)  # backend constructor options
 
+    @classmethod
+    def from_settings(cls, **changes: Any) -> ProcessingOptions:
+        """The clinic's saved choices (suit colour, placement, processing size), then `changes`.
+
+        A field given by name in `changes` (even as None) wins over the settings.
+        """
+        from clinic_app.services.settings import load_settings
+
+        st = load_settings()
+        base: dict[str, Any] = {
+            "placement": st.default_placement,
+            "max_long_side": st.max_long_side_px or None,
+            "roles": RoleParams(suit_hsv_low=tuple(st.suit.hsv_low),
+                                suit_hsv_high=tuple(st.suit.hsv_high)),
+        }
+        return cls(**(base | changes))
+
 
 @dataclass
 class _Context:
@@ -328,6 +345,8 @@ def process_recording(
 ) -> ProcessingRun:
     """Process one recording (or resume its unfinished run) and return the finished run.
 
+    Without `options`, the clinic's settings (suit colour, placement, processing size) apply.
+
     Raises Cancelled after marking the run cancelled when `task` is cancelled; RecordingError
     (its sentence also stored as the run's error) for a missing, changed, corrupt, truncated or
     unsupported video, with the chunks committed before it kept; ModelFilesMissing before any
@@ -338,7 +357,7 @@ def process_recording(
     from clinic_app.pose.video import FrameSource
     from clinic_app.services import records
 
-    opts = dataclasses.replace(options or ProcessingOptions(), backend=backend)
+    opts = dataclasses.replace(options or ProcessingOptions.from_settings(), backend=backend)
     if placement is not None:
         try:
             opts.placement = PlacementMethod(str(placement))
