@@ -64,12 +64,21 @@ def show_error(parent: QWidget | None, exc: BaseException, title: str = "Clinic 
     last_shown.append((box.text(), box.detailedText()))
     del last_shown[:-20]
     # open(), not exec(): modal for the user, but the event loop (and processing) keeps running
+    open_boxes()
     _open_boxes.append(box)
     box.finished.connect(lambda _r, b=box: _open_boxes.remove(b) if b in _open_boxes else None)
     box.open()
 
 
 _open_boxes: list[QMessageBox] = []
+
+
+def open_boxes() -> list[QMessageBox]:
+    """The error boxes still on screen (those deleted with their window are dropped)."""
+    import shiboken6
+
+    _open_boxes[:] = [b for b in _open_boxes if shiboken6.isValid(b)]
+    return list(_open_boxes)
 _LOG_FILE: list[Path] = []
 
 

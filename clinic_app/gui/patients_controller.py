@@ -19,6 +19,7 @@ from clinic_app.domain.errors import ClinicError, ReportError
 from clinic_app.domain.patients import HeightRecord, Patient
 from clinic_app.gui.errors import show_error
 from clinic_app.gui.patients_view import HeightDialog, PatientDialog, PatientsView
+from clinic_app.gui.worker import TaskHandle, run_task
 
 log = logging.getLogger(__name__)
 
@@ -49,6 +50,7 @@ def age_text(birth_year_month: str | None, on: dt.date) -> str:
 class PatientsController(QObject):
     patient_selected = Signal(object)  # Patient | None
     patients_changed = Signal()
+    report_written = Signal(str)
 
     def __init__(self, view: PatientsView, db: Any) -> None:
         super().__init__(view)
@@ -56,6 +58,7 @@ class PatientsController(QObject):
         self.current: Patient | None = None
         self._heights: list[HeightRecord] = []
         self.dialog: PatientDialog | HeightDialog | None = None
+        self.report_task: TaskHandle | None = None
         v = view
         v.search.textChanged.connect(lambda _t: self.refresh())
         v.role_filter.currentIndexChanged.connect(lambda _i: self.refresh())
@@ -309,17 +312,17 @@ class PatientsController(QObject):
         else:
             self._show_patient(None)
 
-    def export_report(self, path: str | None = None) -> str | None:
-        """The child's PDF via the report service; says plainly when that is not available."""
+    def export_report(self, path: str | None = None) -> TaskHandle | None:
+        """The child's PDF via the report service, on a worker thread (metrics take a while).
+
+        Says plainly when the report service is not part of this build. Returns the running
+        task (its `succeeded` carries the written path), or None when nothing was started.
+        """
         if self.current is None:
             return None
         try:
-            from clinic_app.services import reports  # noqa: F401
+            from clinic_app.services.reports import export_report
         except ImportError:
-            show_error(self.view, ReportError(REPORT_NOT_AVAILABLE))
-            return None
-        build = getattr(reports, "build_report", None) or getattr(reports, "export_report", None)
-        if build is None:
             show_error(self.view, ReportError(REPORT_NOT_AVAILABLE))
             return None
         if path is None:
@@ -327,9 +330,20 @@ class PatientsController(QObject):
                                                    f"{self.current.code}_report.pdf", "PDF (*.pdf)")
             if not path:
                 return None
-        try:
-            build(self.db, self.current.code, path)
-        except Exception as exc:  # noqa: BLE001
+        code, button = self.current.code, self.view.report_button
+        button.setEnabled(False)
+        self.view.facts.setText(f"Writing the report for {code}\u2026")
+
+        def finished(result: object) -> None:
+            button.setEnabled(True)
+            self.view.facts.setText(f"Report written to {result}")
+            self.report_written.emit(str(result))
+
+        def failed(exc: BaseException) -> None:
+            button.setEnabled(True)
+            self.view.facts.setText("")
             show_error(self.view, exc)
-            return None
-        return path
+
+        self.report_task = run_task(lambda task: export_report(self.db, code, path),
+                                    on_success=finished, on_failure=failed, name="report")
+        return self.report_task

@@ -61,6 +61,13 @@ class ProcessingController(QObject):
         view.resume_button.clicked.connect(lambda: self.resume_interrupted())
         view.remove_button.clicked.connect(self._remove_selected)
         self.last_progress: JobProgress | None = None
+        # import the pipeline now, while the window is being built, not on the first click
+        # (importing it on the GUI thread mid-session froze the window for a moment)
+        try:
+            _service_process()
+            self.available = True
+        except ProcessingUnavailable:
+            self.available = False
 
     # --- the job ----------------------------------------------------------------------------
     def _process(self, recording_id: int, task: TaskContext) -> Any:

@@ -45,6 +45,9 @@ class JobProgress:
 class ProcessingQueue(QObject):
     """FIFO of recordings; one job at a time; signals are emitted on the main thread."""
 
+    #: how much lower the processing threads' CPU priority is than the GUI's (Linux nice)
+    worker_nice = 10
+
     job_started = Signal(int)
     job_progress = Signal(object)  # JobProgress
     job_succeeded = Signal(int, object)  # recording id, ProcessingRun
@@ -119,7 +122,8 @@ class ProcessingQueue(QObject):
         self._frames = max(1, int(self._frame_count(rid)))
         self._t0 = time.monotonic()
         self._f0 = None
-        handle = TaskHandle(lambda task, rid=rid: self._process(rid, task), name=f"process-{rid}")
+        handle = TaskHandle(lambda task, rid=rid: self._process(rid, task), name=f"process-{rid}",
+                            nice=self.worker_nice)
         handle.progress.connect(self._on_progress)
         handle.succeeded.connect(lambda run, rid=rid: self.job_succeeded.emit(rid, run))
         handle.failed.connect(lambda exc, rid=rid: self.job_failed.emit(rid, exc))

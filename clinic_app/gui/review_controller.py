@@ -11,7 +11,8 @@ from dataclasses import replace
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QObject, QPointF, QTimer, Signal
+from PySide6.QtCore import QObject, QPointF, QTimer, Signal, Slot
+from PySide6.QtGui import QImage
 from PySide6.QtWidgets import QMenu
 
 from clinic_app.domain.errors import NotFound
@@ -21,7 +22,7 @@ from clinic_app.gui.errors import show_error
 from clinic_app.gui.review_view import ReviewView
 from clinic_app.gui.skeleton3d_view import PersonPose3D
 from clinic_app.gui.skeleton_style import ROLE_LABELS
-from clinic_app.gui.video_frames import VideoFrames
+from clinic_app.gui.frame_decoder import FrameDecoder
 from clinic_app.gui.video_view import Overlay2D
 
 log = logging.getLogger(__name__)
@@ -35,7 +36,7 @@ class ReviewController(QObject):
         super().__init__(view)
         self.view = view
         self.db = db
-        self.frames: VideoFrames | None = None
+        self.frames: FrameDecoder | None = None
         self.series: list[SkeletonSeries] = []
         self._rows: list[np.ndarray] = []  # per series: frame -> row, -1 where absent
         self.run_id: int | None = None
@@ -83,7 +84,8 @@ class ReviewController(QObject):
         self.stop()
         if self.frames is not None:
             self.frames.close()
-        self.frames = VideoFrames(recording.file_path)
+        self.frames = FrameDecoder(recording.file_path)
+        self.frames.frame_ready.connect(self._on_frame_ready)
         self.recording, self.run_id, self.series = recording, run_id, series
         self.frame_count = max(self.frames.frame_count, recording.frame_count,
                                *(int(s.frames.max()) + 1 for s in series if len(s)), 1)
@@ -130,7 +132,8 @@ class ReviewController(QObject):
         self.current = frame
         overlays, people = self.people_at(frame)
         v = self.view
-        v.video.set_frame(self.frames.frame(frame), overlays)
+        v.video.set_overlays(overlays)
+        self.frames.request(frame)
         v.view3d.set_people(people)
         v.top_view.set_people(people)
         v.timeline.set_current(frame)
@@ -140,6 +143,18 @@ class ReviewController(QObject):
             v.slider.blockSignals(False)
         v.frame_label.setText(f"frame {frame + 1} / {self.frame_count}")
         self.frame_shown.emit(frame)
+
+    @Slot(int, QImage)
+    def _on_frame_ready(self, index: int, image: QImage) -> None:
+        """The decoder's picture (queued from its thread); the newest position catches up."""
+        if self.frames is None or self.sender() is not self.frames:
+            return
+        if not self.is_playing():
+            self.view.video.set_image(image, index)  # scrubbing: the newest picture so far
+        elif index == self.current:
+            self.view.video.set_image(image, index)
+            if index + 1 < self.frame_count:
+                self.frames.request(index + 1)  # decode the next one while this one shows
 
     def step(self, delta: int) -> None:
         self.stop()
@@ -171,6 +186,8 @@ class ReviewController(QObject):
         if self.current >= self.frame_count - 1:
             self.stop()
             return
+        if self.view.video.image_index != self.current:
+            return  # the picture has not caught up: wait, so skeletons and picture agree
         self.show_frame(self.current + 1)
 
     # --- role correction --------------------------------------------------------------------

@@ -34,13 +34,24 @@ class VideoView(QWidget):
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._image: QImage | None = None
+        self.image_index: int | None = None  # which frame the picture is
         self._overlays: list[Overlay2D] = []
         self.setMinimumSize(320, 240)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setToolTip("Click a skeleton to say whether it is the child or the therapist.")
 
-    def set_frame(self, image: QImage | None, overlays: list[Overlay2D]) -> None:
+    def set_frame(self, image: QImage | None, overlays: list[Overlay2D], index: int | None = None) -> None:
         self._image = image
+        self.image_index = index
+        self._overlays = overlays
+        self.update()
+
+    def set_image(self, image: QImage | None, index: int | None) -> None:
+        self._image = image
+        self.image_index = index
+        self.update()
+
+    def set_overlays(self, overlays: list[Overlay2D]) -> None:
         self._overlays = overlays
         self.update()
 

@@ -10,6 +10,8 @@ the event loop.
 from __future__ import annotations
 
 import logging
+import os
+import threading
 import time
 from collections.abc import Callable
 from typing import Any
@@ -37,9 +39,10 @@ class TaskWorker(QObject):
     cancelled = Signal()
     done = Signal()
 
-    def __init__(self, fn: Callable[[TaskContext], Any]) -> None:
+    def __init__(self, fn: Callable[[TaskContext], Any], nice: int = 0) -> None:
         super().__init__()
         self._fn = fn
+        self._nice = nice
         self._last_emit = 0.0
         self.task = TaskContext(on_progress=self._forward_progress)
 
@@ -51,6 +54,8 @@ class TaskWorker(QObject):
 
     @Slot()
     def run(self) -> None:
+        if self._nice:
+            _lower_this_thread(self._nice)
         try:
             result = self._fn(self.task)
         except Cancelled:
@@ -68,6 +73,17 @@ class TaskWorker(QObject):
         self.task.cancel()
 
 
+def _lower_this_thread(nice: int) -> None:
+    """Give the calling thread (and the threads it starts: decoder, model thread pool) a
+    lower CPU priority, so the GUI thread wins when the cores are busy. Linux sets nice per
+    thread; elsewhere this quietly does nothing (QThread priorities are ignored there too)."""
+    try:
+        tid = threading.get_native_id()
+        os.setpriority(os.PRIO_PROCESS, tid, min(19, os.getpriority(os.PRIO_PROCESS, tid) + nice))
+    except (AttributeError, OSError):
+        log.debug("could not lower the worker thread's priority", exc_info=True)
+
+
 class TaskHandle(QObject):
     """A started worker and its thread, living on the main thread.
 
@@ -83,11 +99,11 @@ class TaskHandle(QObject):
 
     _alive: set[TaskHandle] = set()
 
-    def __init__(self, fn: Callable[[TaskContext], Any], name: str = "task") -> None:
+    def __init__(self, fn: Callable[[TaskContext], Any], name: str = "task", nice: int = 0) -> None:
         super().__init__()
         self.thread = QThread()
         self.thread.setObjectName(name)
-        self.worker = TaskWorker(fn)
+        self.worker = TaskWorker(fn, nice=nice)
         self.worker.moveToThread(self.thread)
         self.thread.started.connect(self.worker.run)
         self.worker.progress.connect(self._on_progress)

@@ -171,7 +171,9 @@ def test_uncaught_exception_is_logged_and_shown(qtbot, tmp_path, monkeypatch):
     qtbot.waitUntil(lambda: len(errors.last_shown) > before, timeout=3000)
     assert "ZeroDivisionError" in errors.last_shown[-1][1]
     assert "ZeroDivisionError" in log_file.read_text()
-    for box in list(errors._open_boxes):
+    boxes = errors.open_boxes()
+    assert any("unexpected" in b.text() for b in boxes)  # shown, not only logged
+    for box in boxes:
         box.close()
 
 

@@ -42,7 +42,7 @@ def _series(db, run_id):
     return sorted(SkeletonRepository(db).load_run_series(run_id), key=lambda s: s.track_id)
 
 
-def test_process_in_worker_then_review_and_correct_role(window, qtbot, database):
+def test_process_in_worker_then_review_and_correct_role(window, qtbot, database, tmp_path):
     video = shared_file("pose2sim/multi_cam01.mp4")
     rec = _prepare(window, video)
     q = window.processing.queue
@@ -92,6 +92,13 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database)
     assert info[target.track_id].manual_role == other and info[target.track_id].role == other
     review.reload()
     assert {s.track_id: s.role for s in review.series}[target.track_id] == other
+
+    # the child's page exports the report of the processed session
+    window.patients.select("C017")
+    pdf = tmp_path / "C017.pdf"
+    with qtbot.waitSignal(window.patients.report_written, timeout=120_000) as written:
+        window.patients.export_report(str(pdf))
+    assert written.args == [str(pdf)] and pdf.read_bytes()[:5] == b"%PDF-"
 
     # playback advances the frame by the event loop's timer
     review.show_frame(0)

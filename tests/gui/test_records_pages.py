@@ -89,20 +89,34 @@ def test_archive_hides_and_restore_brings_back(window, database):
     assert not records.get_patient(database, "T02").archived
 
 
-def test_report_export_says_not_available_or_writes_pdf(window, tmp_path):
+def test_report_export_says_not_available_where_the_service_is_absent(window, tmp_path, monkeypatch):
+    import sys
+
     from clinic_app.gui import errors
 
     _add_people(window)
     window.patients.select("C017")
-    try:
-        import clinic_app.services.reports  # noqa: F401
-    except ImportError:
-        before = len(errors.last_shown)
-        assert window.patients.export_report(str(tmp_path / "r.pdf")) is None
-        assert len(errors.last_shown) == before + 1
-        assert "not available yet" in errors.last_shown[-1][0]
-    else:
-        pytest.skip("the report service exists; its export is tested in test_report_export")
+    monkeypatch.setitem(sys.modules, "clinic_app.services.reports", None)  # import fails
+    before = len(errors.last_shown)
+    assert window.patients.export_report(str(tmp_path / "r.pdf")) is None
+    assert len(errors.last_shown) == before + 1
+    assert "not available yet" in errors.last_shown[-1][0]
+    assert not (tmp_path / "r.pdf").exists()
+
+
+def test_report_of_a_child_with_nothing_processed_says_why(window, qtbot, tmp_path):
+    from clinic_app.gui import errors
+
+    _add_people(window)
+    window.patients.select("C017")
+    before = len(errors.last_shown)
+    handle = window.patients.export_report(str(tmp_path / "r.pdf"))
+    with qtbot.waitSignal(handle.failed, timeout=60_000):
+        pass
+    qtbot.waitUntil(lambda: len(errors.last_shown) > before)
+    assert "nothing to report for C017" in errors.last_shown[-1][0]
+    assert not (tmp_path / "r.pdf").exists()
+    assert window.patients_view.report_button.isEnabled()
 
 
 def test_session_import_with_preview_and_duplicate(window, qtbot, database):
