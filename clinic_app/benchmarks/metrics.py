@@ -2,7 +2,7 @@
 
 By default one hour at 30 fps (108,000 frames) of a child and a therapist in the bundled
 backend's blazepose33 order: both wave their arms (the child following the therapist by half a
-second), sway and step about, with 5 mm pose jitter, 5 % of single frames lost and a lost
+second at full progress), sway and step about, with 5 mm pose jitter, 5 % of single frames lost and a lost
 stretch of a few seconds every few minutes, as real reconstructions have. Target (issue 4): all
 measures in under 10 s.
 """
@@ -25,8 +25,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def synthetic_person(n: int, fps: float, *, centre: tuple[float, float, float], scale: float,
-                     lag_s: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """(joints (n, 33, 3) metres in the camera frame, valid (n,)) of a person playing."""
+                     lag_s: float, seed: int, amplitude_deg: tuple[float, float] = (40.0, 40.0),
+                     jitter_m: float = 0.005, lost_share: float = 0.05
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """(joints (n, 33, 3) metres in the camera frame, valid (n,)) of a person playing.
+
+    Arms swing sideways around 50 degrees of abduction by amplitude_deg (left, right).
+    """
     rng = np.random.default_rng(seed)
     t = np.arange(n) / fps
     j = np.zeros((n, 33, 3))
@@ -39,7 +44,8 @@ def synthetic_person(n: int, fps: float, *, centre: tuple[float, float, float], 
         out = right if side == "right" else -right
         h = hip + out * 0.1 * scale
         s = hip + up * 0.5 * scale + out * 0.18 * scale
-        angle = np.radians(50 + 40 * np.sin(2 * np.pi * 0.3 * (t - lag_s)))[:, None]
+        amp = amplitude_deg[0] if side == "left" else amplitude_deg[1]
+        angle = np.radians(50 + amp * np.sin(2 * np.pi * 0.3 * (t - lag_s)))[:, None]
         arm = np.cos(angle) * -up + np.sin(angle) * out
         j[:, hip_i], j[:, sh_i] = h, s
         j[:, el_i] = s + 0.30 * scale * arm
@@ -48,24 +54,31 @@ def synthetic_person(n: int, fps: float, *, centre: tuple[float, float, float], 
         j[:, an_i] = j[:, kn_i] - up * 0.42 * scale
     rest = [k for k in range(33) if k not in (11, 12, 13, 14, 15, 16, 23, 24, 25, 26, 27, 28)]
     j[:, rest] = (hip + up * 0.75 * scale)[:, None, :]
-    j += rng.normal(0.0, 0.005, j.shape)
-    valid = rng.random(n) >= 0.05
+    j += rng.normal(0.0, jitter_m, j.shape)
+    valid = rng.random(n) >= lost_share
     for start in range(int(120 * fps), n, int(240 * fps)):  # lost for 3 s every 4 minutes
         valid[start: start + int(3 * fps)] = False
     j[~valid] = np.nan
     return j.astype(np.float32), valid
 
 
-def synthetic_session(minutes: float, fps: float, seed: int = 0):
-    """Two SkeletonSeries (child, therapist) of a session `minutes` long."""
+def synthetic_session(minutes: float, fps: float, seed: int = 0, progress: float = 1.0):
+    """Two SkeletonSeries (child, therapist) of a session `minutes` long.
+
+    progress 0..1 shapes the child as months of therapy would: a wider arm range (the right arm
+    ahead of the left), steadier movement and a shorter imitation lag as it grows.
+    """
     from clinic_app.domain.skeleton import SkeletonSeries
 
     n = int(round(minutes * 60 * fps))
+    child = {"amplitude_deg": (22.0 + 14.0 * progress, 28.0 + 14.0 * progress),
+             "jitter_m": 0.008 - 0.004 * progress, "lag_s": 1.2 - 0.7 * progress}
     out = []
-    for k, (role, centre, scale, lag) in enumerate((("child", (-0.3, 0.25, 2.3), 0.62, 0.5),
-                                                    ("therapist", (0.6, 0.0, 2.6), 1.0, 0.0))):
-        joints, valid = synthetic_person(n, fps, centre=centre, scale=scale, lag_s=lag,
-                                         seed=seed * 10 + k)
+    people = (("child", (-0.3, 0.25, 2.3), 0.62, child),
+              ("therapist", (0.6, 0.0, 2.6), 1.0, {"lag_s": 0.0}))
+    for k, (role, centre, scale, shape) in enumerate(people):
+        joints, valid = synthetic_person(n, fps, centre=centre, scale=scale,
+                                         seed=seed * 10 + k, **shape)
         out.append(SkeletonSeries(
             run_id=None, track_id=k + 1, role=role, convention="blazepose33",
             frames=np.arange(n, dtype=np.int32), joints_3d=joints,

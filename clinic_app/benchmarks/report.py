@@ -2,7 +2,8 @@
 
 Builds a fresh SQLite clinic database (migrated by Alembic) with one child, one therapist and
 20 monthly sessions, each with a recording whose skeleton series (two people, blazepose33, the
-synthetic play of bench metrics) are committed through the SkeletonRepository, then times
+synthetic play of bench metrics, the child's range widening over the months, one session with
+the child mostly lost) are committed through the SkeletonRepository, then times
 services.reports.export_report end to end: loading every series, computing every measure,
 fitting the trends and drawing the PDF. Target (issue 4): under 15 s for 20 sessions.
 """
@@ -47,7 +48,10 @@ def _populate(db, sessions: int, minutes: float, fps: float) -> None:
     for k in range(sessions):
         session = records.create_session(db, "C001", "T01", first + dt.timedelta(days=30 * k),
                                          activity="imitation game")
-        series, n = synthetic_session(minutes, fps, seed=k)
+        series, n = synthetic_session(minutes, fps, seed=k,
+                                      progress=k / max(1, sessions - 1))
+        if k == sessions // 3:  # one poorly reconstructed session: the child mostly lost
+            series[0].valid[n // 4:] = False
         with db.session() as s:  # a recording row as import_recording would write it
             rec = stored.insert_recording(
                 s, session_id=session.id, file_path=f"/bench/session{k:02d}.mp4",
