@@ -23,17 +23,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from clinic_app.domain.errors import Cancelled, ClinicError, InvalidInput, RecordingError
 from clinic_app.domain.patients import Role
 from clinic_app.domain.processing import PlacementMethod, ProcessingRun, RunStatus
-from clinic_app.domain.skeleton import PersonFrame, TrackChunk
 from clinic_app.domain.task import TaskContext
-from clinic_app.pose.filtering import FilterParams, StreamFilter, gap_may_be_filled
-from clinic_app.pose.roles import RoleAssigner, RoleParams
-from clinic_app.pose.swaps import SwapRepair
-from clinic_app.pose.tracking import Tracker, TrackerParams
+from clinic_app.pose.filtering import FilterParams
+from clinic_app.pose.roles import RoleParams
+from clinic_app.pose.tracking import TrackerParams
+from clinic_app.services.pipeline import Pipeline, RunContext
 
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
@@ -43,8 +40,6 @@ log = logging.getLogger(__name__)
 #: Frames per committed chunk: at most this much work is redone after a crash. Left/right
 #: swaps are decided within a chunk (with votes carried over), so longer chunks decide better.
 DEFAULT_CHUNK_FRAMES = 240
-#: A chunk waits at most this many frames beyond chunk_frames for a short gap to close.
-MAX_CUT_DELAY_FRAMES = 120
 STAGES = ("decode", "detect", "landmarks", "tracking", "placement", "database")
 
 
@@ -95,18 +90,6 @@ class ProcessingOptions:
         return cls(**(base | changes))
 
 
-@dataclass
-class _Context:
-    """What a run needs from the database, read once at the start."""
-
-    recording: Any
-    session: Any
-    heights: dict[str, float | None]
-    manual: dict[int, str]
-    placer: Any
-    placer_info: dict[str, Any]
-
-
 def _heights(db: Database, session: Any) -> dict[str, float | None]:
     """Each role's height (m) on the session's date; the therapist's key only if one is set."""
     from clinic_app.services import records
@@ -150,174 +133,7 @@ def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any,
     return placer, info
 
 
-def _to_original(person: PersonFrame, scale: float) -> PersonFrame:
-    """A copy in pixels of the original frame (the weak-perspective camera is scale-free)."""
-    if scale == 1.0:
-        return dataclasses.replace(person)
-    inv = 1.0 / scale
-    return dataclasses.replace(
-        person,
-        box_xyxy=np.asarray(person.box_xyxy, np.float64) * inv,
-        keypoints_2d=np.asarray(person.keypoints_2d, np.float64) * inv,
-    )
-
-
-class _Pipeline:
-    """One invocation over a run: from its frames_done to the end (or max_frames)."""
-
-    def __init__(self, db: Database, run: ProcessingRun, ctx: _Context, opts: ProcessingOptions,
-                 estimator: Any, task: TaskContext | None, timings: dict[str, float],
-                 chunk_frames: int) -> None:
-        from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
-
-        self.db, self.run, self.ctx, self.opts = db, run, ctx, opts
-        self.runs, self.skeletons = RunRepository(db), SkeletonRepository(db)
-        self.estimator, self.task, self.timings = estimator, task, timings
-        self.chunk_frames = chunk_frames
-        fps = float(ctx.recording.fps)
-        self.tracker = Tracker(fps=fps, params=opts.tracker, convention=estimator.convention)
-        self.roles = RoleAssigner(heights=ctx.heights, params=opts.roles, manual=ctx.manual)
-        self.filter = StreamFilter(fps, opts.filter) if opts.filter is not None else None
-        self.swaps = SwapRepair(convention=estimator.convention)
-        self.stored_tracks: set[int] = set()
-        self.buffer: list[tuple[int, list[PersonFrame]]] = []
-        self.last_seen: dict[int, int] = {}  # track -> last frame present (buffer or before)
-        self.total = int(ctx.recording.frame_count)
-        if opts.max_frames is not None:
-            self.total = min(self.total, int(opts.max_frames))
-
-    # -- resume state --------------------------------------------------------------------
-    def state(self, next_frame: int) -> dict[str, Any]:
-        return {
-            "version": 1, "next_frame": next_frame,
-            "estimator": self.estimator.get_state(), "tracker": self.tracker.get_state(),
-            "roles": self.roles.get_state(), "swaps": self.swaps.get_state(),
-            "filter": None if self.filter is None else self.filter.get_state(),
-            "stored_tracks": sorted(self.stored_tracks),
-            "last_seen": {str(k): v for k, v in self.last_seen.items()},
-        }
-
-    def restore(self, state: dict[str, Any]) -> None:
-        if int(state.get("version", -1)) != 1 or int(state["next_frame"]) != self.run.frames_done:
-            raise InvalidInput(f"Run {self.run.id}'s saved state does not match its stored frames; "
-                               "start a new run of this recording.")
-        self.estimator.set_state(state["estimator"])
-        self.tracker.set_state(state["tracker"])
-        self.roles.set_state(state["roles"])
-        self.swaps.set_state(state["swaps"])
-        if self.filter is not None and state.get("filter") is not None:
-            self.filter.set_state(state["filter"])
-        self.stored_tracks = {int(t) for t in state["stored_tracks"]}
-        self.last_seen = {int(k): int(v) for k, v in state["last_seen"].items()}
-
-    # -- the loop ------------------------------------------------------------------------
-    def _add(self, stage: str, seconds: float) -> None:
-        self.timings[stage] = self.timings.get(stage, 0.0) + seconds
-
-    def _may_cut(self, next_frame: int) -> bool:
-        if len(self.buffer) < self.chunk_frames:
-            return False
-        if self.filter is None or len(self.buffer) >= self.chunk_frames + MAX_CUT_DELAY_FRAMES:
-            return True
-        gap = self.filter.max_gap_frames
-        return not any(gap_may_be_filled(f, next_frame, gap) for f in self.last_seen.values())
-
-    def run_frames(self, source: Any) -> int:
-        """Process the source's frames; returns how many were processed in this call."""
-        image_size = source.size
-        processed = 0
-        t_est0 = dict(self.estimator.timings)
-        frames = iter(source)
-        while True:
-            if self.task is not None:
-                self.task.check_cancelled()
-            t0 = time.perf_counter()
-            try:
-                index, frame = next(frames)
-            except StopIteration:
-                break
-            self._add("decode", time.perf_counter() - t0)
-            if index >= self.total:
-                break
-            t1 = time.perf_counter()
-            people = self.estimator.estimate(frame, index)
-            t2 = time.perf_counter()
-            people = self.tracker.update(index, people, frame)
-            self.roles.observe(people, frame, image_size)
-            for p in people:
-                self.last_seen[int(p.track_id)] = index
-            self._add("tracking", time.perf_counter() - t2)
-            self._add("estimate", t2 - t1)
-            self.buffer.append((index, [_to_original(p, source.scale) for p in people]))
-            processed += 1
-            if self._may_cut(index + 1):
-                self.flush(index + 1)
-            if self.task is not None and processed % 5 == 0:
-                self.task.progress(min(1.0, (index + 1) / self.total),
-                                   f"Frame {index + 1} of {self.total}")
-        if self.buffer:
-            self.flush(self.buffer[-1][0] + 1)
-        for key, value in self.estimator.timings.items():
-            self._add(key, value - t_est0.get(key, 0.0))
-        return processed
-
-    def flush(self, stop: int) -> None:
-        """Place the buffered frames with the roles known now and commit them as one chunk."""
-        from clinic_app.geometry.placement import place_joints
-
-        t0 = time.perf_counter()
-        start = self.run.frames_done
-        self.swaps.repair(self.buffer)
-        decided = self.roles.decide()
-        per_track: dict[int, dict[str, list[Any]]] = {}
-        size = (int(self.ctx.recording.width), int(self.ctx.recording.height))
-        for index, people in self.buffer:
-            if not people:
-                continue
-            heights = [self.ctx.heights.get(decided.get(p.track_id, ("unknown", ""))[0])
-                       for p in people]
-            joints = place_joints(self.ctx.placer, people, heights, size)
-            for p, j in zip(people, joints, strict=True):
-                d = per_track.setdefault(int(p.track_id), {k: [] for k in
-                                         ("frames", "joints", "kp", "conf", "boxes")})
-                d["frames"].append(index)
-                d["joints"].append(j)
-                d["kp"].append(np.asarray(p.keypoints_2d))
-                d["conf"].append(np.asarray(p.confidences))
-                d["boxes"].append(np.asarray(p.box_xyxy))
-        chunks: list[TrackChunk] = []
-        for tid in sorted(per_track):
-            d = per_track[tid]
-            role, cue = decided.get(tid, ("unknown", "unknown"))
-            joints = np.stack(d["joints"]).astype(np.float32)
-            raw = TrackChunk(
-                track_id=tid, role=role, role_cue=cue, convention=self.estimator.convention,
-                frames=np.asarray(d["frames"], np.int32), joints_3d=joints,
-                keypoints_2d=np.stack(d["kp"]).astype(np.float32),
-                confidences=np.stack(d["conf"]).astype(np.float32),
-                boxes=np.stack(d["boxes"]).astype(np.float32),
-                valid=np.isfinite(joints).all(axis=(1, 2)),
-            )
-            chunks.append(raw)
-            if self.filter is not None:
-                filtered = self.filter.filter_track(raw, first_frame=start)
-                if filtered is not None:
-                    chunks.append(filtered)
-        self._add("placement", time.perf_counter() - t0)
-        t1 = time.perf_counter()
-        self.stored_tracks |= set(per_track)
-        self.skeletons.commit_chunk(self.run.id, start, stop, chunks, self.state(stop))
-        earlier = {t: decided[t] for t in self.stored_tracks - set(per_track) if t in decided}
-        if earlier:  # roles learnt since those tracks were last stored
-            self.skeletons.update_track_roles(self.run.id, earlier)
-        self.run = dataclasses.replace(self.run, frames_done=stop)
-        self.buffer = []
-        self._add("database", time.perf_counter() - t1)
-        if self.task is not None:
-            self.task.progress(min(1.0, stop / self.total), f"Saved frames up to {stop}")
-
-
-def run_parameters(opts: ProcessingOptions, estimator: Any, ctx: _Context) -> dict[str, Any]:
+def run_parameters(opts: ProcessingOptions, estimator: Any, ctx: RunContext) -> dict[str, Any]:
     """The run's parameters: everything its result depends on, as plain JSON."""
     return {
         "versions": _versions(estimator),
@@ -375,7 +191,7 @@ def process_recording(
     estimator = create_estimator(opts.backend, **opts.estimator)
     try:
         runs = RunRepository(db)
-        ctx = _Context(recording, session, _heights(db, session), {}, placer, placer_info)
+        ctx = RunContext(recording, session, _heights(db, session), {}, placer, placer_info)
         params = run_parameters(opts, estimator, ctx)
         run = runs.find_resumable_run(recording.id, opts.backend, opts.placement, params)
         if run is None:
@@ -383,7 +199,7 @@ def process_recording(
                                   opts.placement, params)
         ctx.manual = _manual_roles(db, run.id)
         run = runs.set_status(run.id, RunStatus.RUNNING)
-        pipeline = _Pipeline(db, run, ctx, opts, estimator, task, timings, chunk_frames)
+        pipeline = Pipeline(db, run, ctx, opts, estimator, task, timings, chunk_frames)
         t0 = time.perf_counter()
         try:
             if run.frames_done > 0:
