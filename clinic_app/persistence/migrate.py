@@ -1,13 +1,15 @@
 """Schema migrations from code: upgrade at start-up, refuse a database newer than this app.
 
-The Alembic scripts live in clinic_app/persistence/migrations/ (inside the package, so an
-installed wheel or a frozen build carries them with no data-file plumbing); alembic.ini at the
-repository root points there for developers who run `alembic revision --autogenerate`.
+The Alembic scripts live in migrations/ at the repository root; a wheel carries them as data
+files under <prefix>/share/clinic_app/migrations (pyproject's data-files), and a frozen build
+next to the executable. alembic.ini at the root serves developers who run
+`alembic revision --autogenerate`.
 """
 
 from __future__ import annotations
 
 import contextlib
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -24,7 +26,20 @@ from clinic_app.domain.errors import DatabaseError, DatabaseTooNew
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
 
-MIGRATIONS_DIR = Path(__file__).resolve().parent / "migrations"
+def _find_migrations_dir() -> Path:
+    """The Alembic script folder: the checkout's, else the installed or frozen copy."""
+    candidates = [
+        Path(__file__).resolve().parents[2] / "migrations",  # a checkout / editable install
+        Path(sys.prefix) / "share" / "clinic_app" / "migrations",  # a wheel's data files
+        Path(getattr(sys, "_MEIPASS", sys.prefix)) / "migrations",  # a PyInstaller build
+    ]
+    for candidate in candidates:
+        if (candidate / "env.py").is_file():
+            return candidate
+    return candidates[0]
+
+
+MIGRATIONS_DIR = _find_migrations_dir()
 
 
 def alembic_config(connection: Connection | None = None) -> Config:

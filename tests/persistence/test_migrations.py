@@ -109,14 +109,29 @@ def test_default_url_prefers_env_then_app_home(monkeypatch, tmp_path):
     assert Path(platformdirs.user_data_dir("clinic_app", appauthor=False)).as_posix() in default_db_url()
 
 
-def test_migrations_ship_inside_the_package():
-    """A wheel carries clinic_app/** packages: the scripts must be found there, not at the root."""
-    import clinic_app
+def test_a_built_wheel_carries_the_migrations(tmp_path):
+    """migrations/ sits at the repository root; the wheel must carry every revision with it."""
+    import subprocess
+    import sys
+    import zipfile
 
-    pkg = Path(clinic_app.__file__).parent
-    assert migrate.MIGRATIONS_DIR.is_relative_to(pkg)
-    assert (migrate.MIGRATIONS_DIR / "__init__.py").is_file()
-    assert (migrate.MIGRATIONS_DIR / "versions" / "__init__.py").is_file()
+    from tests.conftest import REPO_ROOT
+
+    result = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
+         "-w", str(tmp_path), str(REPO_ROOT)],
+        capture_output=True, text=True, timeout=300,
+    )
+    if result.returncode != 0 and "No module named" in result.stderr:
+        pytest.skip(f"cannot build a wheel here: {result.stderr.strip()[-200:]}")
+    assert result.returncode == 0, result.stderr
+    (wheel,) = tmp_path.glob("clinic_app-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    shipped = {n.split("/data/", 1)[1] for n in names if "/data/share/clinic_app/migrations/" in n}
+    revisions = {f"share/clinic_app/migrations/versions/{p.name}"
+                 for p in (REPO_ROOT / "migrations" / "versions").glob("*.py")}
+    assert "share/clinic_app/migrations/env.py" in shipped
+    assert revisions and revisions <= shipped
 
 
 def test_alembic_command_line_from_the_repository_root(tmp_path):

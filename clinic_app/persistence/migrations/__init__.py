@@ -1,1 +1,0 @@
-"""Alembic migrations of the clinic database (shipped inside the package, so wheels carry them)."""

@@ -1,1 +1,0 @@
-"""Revisions, named by date: YYYYMMDD_HHMM_<slug>.py."""
