@@ -71,14 +71,16 @@ def synthetic_session(minutes: float, fps: float, seed: int = 0, progress: float
     from clinic_app.domain.skeleton import SkeletonSeries
 
     n = int(round(minutes * 60 * fps))
-    child = {"amplitude_deg": (22.0 + 14.0 * progress, 28.0 + 14.0 * progress),
-             "jitter_m": 0.008 - 0.004 * progress, "lag_s": 1.2 - 0.7 * progress}
     out = []
-    people = (("child", (-0.3, 0.25, 2.3), 0.62, child),
-              ("therapist", (0.6, 0.0, 2.6), 1.0, {"lag_s": 0.0}))
-    for k, (role, centre, scale, shape) in enumerate(people):
-        joints, valid = synthetic_person(n, fps, centre=centre, scale=scale,
-                                         seed=seed * 10 + k, **shape)
+    for k, role in enumerate(("child", "therapist")):
+        if role == "child":
+            joints, valid = synthetic_person(
+                n, fps, centre=(-0.3, 0.25, 2.3), scale=0.62, seed=seed * 10 + k,
+                amplitude_deg=(22.0 + 14.0 * progress, 28.0 + 14.0 * progress),
+                jitter_m=0.008 - 0.004 * progress, lag_s=1.2 - 0.7 * progress)
+        else:
+            joints, valid = synthetic_person(n, fps, centre=(0.6, 0.0, 2.6), scale=1.0,
+                                             seed=seed * 10 + k, lag_s=0.0)
         out.append(SkeletonSeries(
             run_id=None, track_id=k + 1, role=role, convention="blazepose33",
             frames=np.arange(n, dtype=np.int32), joints_3d=joints,

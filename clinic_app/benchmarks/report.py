@@ -57,10 +57,12 @@ def _populate(db, sessions: int, minutes: float, fps: float) -> None:
                 s, session_id=session.id, file_path=f"/bench/session{k:02d}.mp4",
                 sha256=hashlib.sha256(f"bench-{k}".encode()).hexdigest(), fps=fps,
                 frame_count=n, width=1280, height=720, duration_s=n / fps)
+        assert rec.id is not None
         run = runs.create_run(rec.id, "blazepose", "0.10.14", "crmh-p", {"placement": {
             "method": "crmh-p", "mu": 2.0, "focal_model": {
                 "id": None, "name": "Santos et al. (paper)", "slope": 164.47,
                 "intercept": 135.23}}})
+        assert run.id is not None
         runs.set_status(run.id, "running")
         chunks = []
         for person in series:

@@ -61,9 +61,9 @@ def _print_table(results) -> None:
 
     flats = flat_rows(results)
     heads = [f"{f['date']} #{f['recording_id']}" for f in flats]
-    rows = []
+    rows: list[dict[str, object]] = []
     for key in measure_columns():
-        row = {"measure": key, "unit": column_unit(key)}
+        row: dict[str, object] = {"measure": key, "unit": column_unit(key)}
         row.update({h: f[key] for h, f in zip(heads, flats, strict=True)})
         rows.append(row)
     rows.append({"measure": "quality_flags", "unit": "",

@@ -21,6 +21,7 @@ from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.patients import Patient
 from clinic_app.domain.processing import ProcessingRun
 from clinic_app.domain.sessions import SessionRecording, TherapySession
+from clinic_app.domain.task import TaskContext
 from clinic_app.metrics.catalogue import PERSON_MEASURES, SESSION_MEASURES, measure_def
 from clinic_app.metrics.session_measures import SessionMeasures, compute_session_measures
 from clinic_app.persistence.database import Database
@@ -51,15 +52,23 @@ def _therapist_codes(db: Database) -> dict[int, str]:
 
 
 def _measure_recordings(db: Database, child: Patient, sessions: Iterable[TherapySession],
-                        therapists: dict[int, str]) -> list[RecordingMeasures]:
+                        therapists: dict[int, str], task: TaskContext | None = None
+                        ) -> list[RecordingMeasures]:
     from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
     from clinic_app.services import records
 
     runs, skeletons = RunRepository(db), SkeletonRepository(db)
     out: list[RecordingMeasures] = []
-    for session in sessions:
+    sessions = list(sessions)
+    for k, session in enumerate(sessions):
+        if task is not None:
+            task.check_cancelled()
+            task.progress(0.9 * k / max(1, len(sessions)),
+                          f"Measures of the session of {session.session_date.isoformat()}")
         height = records.height_on_date(db, child.id, session.session_date) if child.id else None
         for recording in records.list_recordings(db, session.id):
+            if recording.id is None:
+                continue
             run = runs.latest_done_run(recording.id)
             if run is None or run.id is None:
                 continue
@@ -86,7 +95,8 @@ def session_measures(db: Database, session_id: int) -> list[RecordingMeasures]:
 
 
 def child_measures(db: Database, child_code: str, date_from: dt.date | None = None,
-                   date_to: dt.date | None = None) -> list[RecordingMeasures]:
+                   date_to: dt.date | None = None, task: TaskContext | None = None
+                   ) -> list[RecordingMeasures]:
     """The measures of every processed recording of a child's sessions in [from, to], by date."""
     from clinic_app.services import records
 
@@ -100,7 +110,7 @@ def child_measures(db: Database, child_code: str, date_from: dt.date | None = No
                 if (date_from is None or s.session_date >= date_from)
                 and (date_to is None or s.session_date <= date_to)]
     sessions.sort(key=lambda s: (s.session_date, s.id or 0))
-    return _measure_recordings(db, child, sessions, _therapist_codes(db))
+    return _measure_recordings(db, child, sessions, _therapist_codes(db), task)
 
 
 #: Columns of a flat measures row before the measure values.

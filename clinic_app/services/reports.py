@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from clinic_app.domain.errors import InvalidInput, ReportError
+from clinic_app.domain.task import TaskContext
 from clinic_app.metrics.catalogue import REPORT_KEYS
 from clinic_app.metrics.progress import ProgressPoint, measure_progress
 from clinic_app.persistence.database import Database
@@ -57,11 +58,9 @@ def _age_years(birth_year_month: str | None, day: dt.date) -> float | None:
 
 def _pick_snapshots(db: Database, result: RecordingMeasures, count: int = SNAPSHOT_COUNT
                     ) -> tuple[Snapshot, ...]:
-    """Representative frames of one recording: the child's highest arm, and frames spread
-    evenly over the child's time in view."""
+    """Skeletons of representative frames of one recording (metrics.representative)."""
     from clinic_app.geometry.conventions import get_convention
-    from clinic_app.metrics.imitation import arm_features
-    from clinic_app.metrics.joints import joint_index
+    from clinic_app.metrics.representative import representative_frames
     from clinic_app.metrics.session_measures import merge_role
     from clinic_app.persistence.repositories import SkeletonRepository
 
@@ -72,14 +71,7 @@ def _pick_snapshots(db: Database, result: RecordingMeasures, count: int = SNAPSH
     if child is None or child.frames.size == 0:
         return ()
     therapist = merge_role(series, "therapist")
-    elevation = np.nanmax(arm_features(child.joints, joint_index(child.convention))[:, [0, 2]],
-                          axis=1)
-    picks: list[int] = []
-    if np.any(np.isfinite(elevation)):
-        picks.append(int(np.nanargmax(elevation)))
-    for q in np.linspace(0, 1, count + 1)[1:-1] if count > 1 else []:
-        picks.append(int(round(q * (child.frames.size - 1))))
-    picks = sorted(set(picks))[:count]
+    picks = representative_frames(child.frames, child.joints, child.convention, count)
     bones = tuple(get_convention(child.convention).bones)
     out = []
     for k in picks:
@@ -113,7 +105,7 @@ def report_session(r: RecordingMeasures) -> ReportSession:
 def build_report_data(db: Database, child_code: str, *, date_from: dt.date | None = None,
                       date_to: dt.date | None = None, lang: str = "en", paper: str = "a4",
                       notes: str = "", today: dt.date | None = None,
-                      snapshots: bool = True) -> ReportData:
+                      snapshots: bool = True, task: TaskContext | None = None) -> ReportData:
     """Everything the report shows; ReportError when the child has no processed session."""
     from clinic_app.reports.i18n import check_lang
     from clinic_app.services import records
@@ -123,7 +115,7 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
         raise InvalidInput(f"The paper size must be one of {', '.join(PAPER_SIZES)}, "
                            f"not {paper!r}.")
     child = records.get_patient(db, child_code)
-    results = child_measures(db, child.code, date_from, date_to)
+    results = child_measures(db, child.code, date_from, date_to, task=task)
     if not results:
         period = ""
         if date_from or date_to:
@@ -152,12 +144,27 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
 
 def export_report(db: Database, child_code: str, out_path: str | os.PathLike[str], *,
                   date_from: dt.date | None = None, date_to: dt.date | None = None,
-                  lang: str = "en", paper: str = "a4", notes: str = "") -> Path:
-    """Write the child's progress report to out_path (whole, or not at all)."""
+                  lang: str = "en", paper: str = "a4", notes: str = "",
+                  task: TaskContext | None = None) -> Path:
+    """Write the child's progress report to out_path (whole, or not at all).
+
+    task: progress (measures per recording, then the PDF) and cancellation between recordings;
+    a cancelled report writes nothing.
+    """
     from clinic_app.reports.pdf import write_report_pdf
 
     if len(notes) > 10_000:
         raise InvalidInput("The notes are longer than 10,000 characters; shorten them.")
     data = build_report_data(db, child_code, date_from=date_from, date_to=date_to, lang=lang,
-                             paper=paper, notes=notes)
-    return write_report_pdf(data, out_path)
+                             paper=paper, notes=notes, task=task)
+    if task is not None:
+        task.check_cancelled()
+        task.progress(0.9, "Drawing the PDF")
+    path = write_report_pdf(data, out_path)
+    if task is not None:
+        task.progress(1.0, f"Report written to {path}")
+    return path
+
+
+#: The name the demo command uses.
+build_report = export_report

@@ -119,3 +119,26 @@ def test_empty_history_gives_a_sentence_and_no_pdf(database, tmp_path: Path) -> 
         export_report(database, CHILD, out)
     assert out.read_bytes() == b"%PDF-1.4 an older report"
     assert sorted(p.name for p in out.parent.iterdir()) == ["report.pdf"]
+
+
+def test_progress_is_reported_and_a_cancelled_report_writes_nothing(history, tmp_path: Path
+                                                                    ) -> None:
+    from clinic_app.domain.errors import Cancelled
+    from clinic_app.domain.task import TaskContext
+
+    db, _ = history
+    seen: list[tuple[float, str]] = []
+    task = TaskContext(on_progress=lambda f, m: seen.append((f, m)))
+    out = export_report(db, CHILD, tmp_path / "ok.pdf", task=task)
+    fractions = [f for f, _ in seen]
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0
+    assert any("2026-03-02" in m for _, m in seen) and out.exists()
+
+    def cancel_on_third(fraction: float, message: str) -> None:
+        if "2026-05-04" in message:
+            stopper.cancel()
+
+    stopper = TaskContext(on_progress=cancel_on_third)
+    with pytest.raises(Cancelled):
+        export_report(db, CHILD, tmp_path / "cancelled.pdf", task=stopper)
+    assert not (tmp_path / "cancelled.pdf").exists()
