@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
     from clinic_app.persistence.database import open_database
     from clinic_app.services import records
     from clinic_app.services.processing import process_recording
-    from clinic_app.services.reports import build_report
+    from clinic_app.services.reports import export_report
 
     video = args.video or DEFAULT_VIDEO
     if not video.is_file():
@@ -96,10 +96,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"Run {run_.id}: {run_.status.value}, {run_.frames_done} frames, "
           f"{(run_.fps_measured or 0):.1f} fps, placement {run_.placement.value}")
 
-    out = build_report(db, CHILD_CODE, args.output, lang=args.lang)
+    out = export_report(db, CHILD_CODE, args.output, lang=args.lang)
     print(f"Report written: {Path(out).resolve()}")
     if not args.no_gui and _has_screen():
-        from clinic_app.cli.gui import launch
+        from clinic_app.gui.app import run_app
 
-        return launch(args)
+        return run_app(args.db)
     return 0
