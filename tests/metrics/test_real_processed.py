@@ -1,0 +1,53 @@
+"""Measures of a real recording processed by the real pipeline (Pose2Sim multi-person clip)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from clinic_app.persistence.database import open_database
+from tests.conftest import shared_file
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def processed(tmp_path_factory: pytest.TempPathFactory):
+    """The clip processed at 640 px into a fresh database; the session's measures."""
+    from clinic_app.services import records
+    from clinic_app.services.measures import session_measures
+    from clinic_app.services.processing import ProcessingOptions, process_recording
+
+    video = shared_file("pose2sim/multi_cam01.mp4")
+    db = open_database(tmp_path_factory.mktemp("real") / "clinic.sqlite3")
+    records.register_patient(db, "C001", "child")
+    records.add_height(db, "C001", "2024-01-10", 1.10)
+    records.register_patient(db, "T001", "therapist")
+    records.add_height(db, "T001", "2024-01-10", 1.75)
+    session_id = records.create_session(db, "C001", "T001", "2024-06-01").id
+    rec = records.import_recording(db, session_id, video)
+    process_recording(db, rec.id, options=ProcessingOptions(max_long_side=640), chunk_frames=20)
+    results = session_measures(db, session_id)
+    db.dispose()
+    return results
+
+
+def test_measures_of_a_processed_recording_are_finite_and_plausible(processed) -> None:
+    assert len(processed) == 1
+    m = processed[0].measures
+    v = m.values
+    for role in ("child", "therapist"):
+        for side in ("left", "right"):
+            for angle in ("shoulder_abduction", "elbow_flexion", "knee_flexion"):
+                rom = v[f"{role}.{side}_{angle}_rom"]
+                assert math.isfinite(rom) and 0.0 <= rom <= 270.0, (role, side, angle, rom)
+            assert -15.0 < v[f"{role}.{side}_wrist_sparc"] < -1.0
+            assert -30.0 < v[f"{role}.{side}_wrist_ldlj"] < -3.0
+        assert 0.0 < v[f"{role}.quantity_of_motion"] < 3.0  # m/s
+    assert 0.1 < v["proximity_median"] < 6.0  # m, two people in one room
+    assert m.coverage.total_frames == 100 and v["coverage_both"] > 50.0
+    assert m.quality.median_confidence > 0.5
+    # the clip's "child" is an adult: bones far too long for the 1.10 m on record are flagged
+    assert "implausible-bones" in m.quality.flags
+    assert max(m.quality.bone_ratios.values()) > 1.4
