@@ -32,6 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         help="frames per saved chunk (at most this much is redone after a crash)")
     parser.add_argument("--no-filter", action="store_true",
                         help="store only the raw series (no smoothed, gap-filled copy)")
+    parser.add_argument("--again", action="store_true",
+                        help="process again even where a finished run with these settings exists")
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     add_json(parser)
     parser.set_defaults(handler=_process)
@@ -62,7 +64,8 @@ def _process(args: argparse.Namespace) -> int:
     opts = processing.ProcessingOptions.from_settings(**changes)
     if args.no_filter:
         opts.filter = None
-    kwargs = {"placement": args.placement, "backend": args.backend, "options": opts}
+    kwargs = {"placement": args.placement, "backend": args.backend, "options": opts,
+              "again": args.again}
     if args.chunk_frames is not None:
         kwargs["chunk_frames"] = args.chunk_frames
     task = TaskContext(on_progress=_progress(args.quiet or args.json))

@@ -158,10 +158,14 @@ def process_recording(
     task: TaskContext | None = None,
     chunk_frames: int = DEFAULT_CHUNK_FRAMES,
     timings: dict[str, float] | None = None,
+    again: bool = False,
 ) -> ProcessingRun:
     """Process one recording (or resume its unfinished run) and return the finished run.
 
     Without `options`, the clinic's settings (suit colour, placement, processing size) apply.
+    A finished run with the same backend, placement and parameters is returned as it is,
+    unless `again` asks for a new one. `chunk_frames` is one of those parameters: roles and
+    left/right swaps are decided chunk by chunk, so it can change the result.
 
     Raises Cancelled after marking the run cancelled when `task` is cancelled; RecordingError
     (its sentence also stored as the run's error) for a missing, changed, corrupt, truncated or
@@ -192,7 +196,11 @@ def process_recording(
     try:
         runs = RunRepository(db)
         ctx = RunContext(recording, session, _heights(db, session), {}, placer, placer_info)
-        params = run_parameters(opts, estimator, ctx)
+        params = run_parameters(opts, estimator, ctx) | {"chunk_frames": int(chunk_frames)}
+        if not again:
+            finished = _finished_run(runs, recording, opts, params)
+            if finished is not None:
+                return finished
         run = runs.find_resumable_run(recording.id, opts.backend, opts.placement, params)
         if run is None:
             run = runs.create_run(recording.id, opts.backend, str(estimator.version),
@@ -233,6 +241,27 @@ def process_recording(
         return run
     finally:
         estimator.close()
+
+
+def _finished_run(runs: Any, recording: Any, opts: ProcessingOptions,
+                  params: dict[str, Any]) -> ProcessingRun | None:
+    """The newest run with these settings that has every frame stored (marked done if it
+    was killed between its last commit and being marked done)."""
+    from clinic_app.persistence.repositories import parameters_key
+
+    total = recording.frame_count if opts.max_frames is None else min(
+        recording.frame_count, int(opts.max_frames))
+    key = parameters_key(params)
+    for run in reversed(runs.runs_for_recording(recording.id)):
+        if (run.backend, run.placement) != (opts.backend, opts.placement):
+            continue
+        if parameters_key(run.parameters) != key:
+            continue
+        if run.status is RunStatus.DONE:
+            return run
+        if run.frames_done >= total and run.status is not RunStatus.FAILED:
+            return runs.set_status(run.id, RunStatus.DONE)
+    return None
 
 
 def _check_same_file(recording: Any, source: Any) -> None:

@@ -118,3 +118,18 @@ def test_export_writes_every_valid_joint(database, done_run, tmp_path) -> None:
     with pytest.raises(NotFound):
         export_run_csv(database, 9999, tmp_path / "none.csv")
     assert not (tmp_path / "none.csv").exists()
+
+
+def test_a_finished_run_is_returned_unless_asked_again(database, done_run) -> None:
+    run, arrays = done_run
+    same = process_recording(database, run.recording_id, options=options(max_frames=6),
+                             chunk_frames=3)
+    assert same.id == run.id and same.finished_at == run.finished_at
+    other_chunks = process_recording(database, run.recording_id, options=options(max_frames=6),
+                                     chunk_frames=2)
+    assert other_chunks.id != run.id  # the chunk size is part of how a result was made
+    again = process_recording(database, run.recording_id, options=options(max_frames=6),
+                              chunk_frames=3, again=True)
+    assert again.id not in (run.id, other_chunks.id) and again.status is RunStatus.DONE
+    np.testing.assert_array_equal(stored_arrays(database, again.id)[(0, False)]["joints_3d"],
+                                  arrays[(0, False)]["joints_3d"])
