@@ -267,3 +267,24 @@ def test_segmentation_covers_the_person_and_not_the_background():
     box = man.box_xyxy
     assert 0.15 < area / ((box[2] - box[0]) * (box[3] - box[1])) < 1.0
     assert _estimator().estimate(frame, 0)[0].segmentation is None  # off by default
+
+
+def test_partly_hidden_man_is_still_followed():
+    """A grey board hides the man from just above his hips down for 80 frames."""
+    estimator = _estimator()
+    found = 0
+    board_top = 230  # rows of the 640 px frame; his hip centre is at about row 245-290
+    with FrameSource(shared_file("pose2sim/single_cam01.mp4"), max_long_side=LONG_SIDE) as source:
+        for index, frame in source:
+            if 10 <= index < 90:
+                frame = frame.copy()
+                frame[board_top:, :300] = 128
+            people = estimator.estimate(frame, index)
+            if 10 <= index < 90:
+                found += any(
+                    p.keypoints_2d[:, 0].mean() > 100 and p.keypoints_2d[:11, 1].mean() < board_top
+                    for p in people
+                )
+    estimator.close()
+    # measured 67 of 80 (56 without the every-frame search after a loss)
+    assert found >= 60, f"the man was found in {found} of 80 frames behind the board"

@@ -1,7 +1,7 @@
 """Multi-person BlazePose: detect on a schedule, follow each person's region between frames.
 
-Per frame: (1) the detector runs on the full frame when nobody is followed or
-`detect_interval` frames have passed, and also on overlapping tiles when someone followed was
+Per frame: (1) the detector runs on the full frame when nobody is followed, in the
+`search_frames` after someone followed was lost, or when `detect_interval` frames have passed, and also on overlapping tiles when someone followed was
 lost in the last frame or `tile_interval` frames have passed (tiles cost one detector run
 each, so they come less often); each detection not already covered by a followed region
 starts a new one; (2) the landmark model
@@ -68,6 +68,8 @@ class BlazePoseEstimator:
     tiles: also detect on tiles (finds small, far people; costs one detector run per tile).
     tile_interval: frames between scheduled tile detections (default 3 x detect_interval);
         a lost person triggers one at once.
+    search_frames: after someone followed is lost, the full frame is searched on every frame
+        for this many frames (a person briefly hidden behind another comes back at once).
     min_pose_score: pose-flag threshold below which a region counts as lost (mediapipe: 0.5).
     max_people: at most this many regions are followed (the highest detection scores win).
     with_segmentation: also return each person's silhouette (PersonFrame.segmentation, frame
@@ -84,6 +86,7 @@ class BlazePoseEstimator:
         models_dir: str | Path | None = None,
         detect_interval: int = 10,
         tile_interval: int | None = None,
+        search_frames: int = 30,
         tiles: bool = True,
         tile_fraction: float = TILE_FRACTION,
         tile_overlap: float = TILE_OVERLAP,
@@ -109,6 +112,7 @@ class BlazePoseEstimator:
         )
         self.detect_interval = int(detect_interval)
         self.tile_interval = int(tile_interval or 3 * detect_interval)
+        self.search_frames = int(search_frames)
         if self.tile_interval < 1:
             raise InvalidInput(f"tile_interval must be 1 or more frames, not {tile_interval}.")
         self.tiles = bool(tiles)
@@ -130,6 +134,7 @@ class BlazePoseEstimator:
         return {
             "detect_interval": self.detect_interval,
             "tile_interval": self.tile_interval,
+            "search_frames": self.search_frames,
             "tiles": self.tiles,
             "tile_fraction": self.tile_fraction,
             "tile_overlap": self.tile_overlap,
@@ -149,6 +154,7 @@ class BlazePoseEstimator:
         self._last_full: int | None = None
         self._last_tiles: int | None = None
         self._redetect = True
+        self._search_until: int | None = None
         self.timings = {"detect": 0.0, "landmarks": 0.0, "postprocess": 0.0}
         self.counts = {"frames": 0, "detector_runs": 0, "landmark_runs": 0}
 
@@ -160,6 +166,7 @@ class BlazePoseEstimator:
             "last_full": self._last_full,
             "last_tiles": self._last_tiles,
             "redetect": self._redetect,
+            "search_until": self._search_until,
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
@@ -173,6 +180,8 @@ class BlazePoseEstimator:
         self._last_full = None if state["last_full"] is None else int(state["last_full"])
         self._last_tiles = None if state["last_tiles"] is None else int(state["last_tiles"])
         self._redetect = bool(state["redetect"])
+        until = state["search_until"]
+        self._search_until = None if until is None else int(until)
 
     # -- per frame ---------------------------------------------------------------------------
     def _windows_for(self, width: int, height: int) -> list[Window]:
@@ -192,8 +201,10 @@ class BlazePoseEstimator:
     def _windows_due(self, frame_index: int, width: int, height: int) -> list[Window]:
         """Which detector windows to run on this frame (none when following is enough)."""
         windows = self._windows_for(width, height)
+        searching = self._search_until is not None and frame_index <= self._search_until
         full = (
             self._redetect
+            or searching
             or not self._followed
             or self._elapsed(self._last_full, frame_index, self.detect_interval)
         )
@@ -259,6 +270,7 @@ class BlazePoseEstimator:
                 # the landmark model rejects at once was a false alarm and asks for nothing.
                 if followed.region_id < first_new:
                     self._redetect = True
+                    self._search_until = frame_index + self.search_frames
                 continue
             results.append((followed, result))
         t2 = time.perf_counter()
