@@ -177,11 +177,16 @@ def test_multi_person_clip_finds_both_people_throughout():
     """multi_cam01: the man, a woman composited in front, and the bystander at the back."""
     scale, _, frames = _run(shared_file("pose2sim/multi_cam01.mp4"))
     both = 0
+    regions = []
     for people in frames:
-        heights = sorted(float(np.ptp(p.keypoints_2d[:, 1])) / scale for p in people)
-        big = [h for h in heights if h > 600]  # the two people in front of the bystander
+        # the two people in front of the bystander are over 600 px tall in the frame
+        big = [p for p in people if float(np.ptp(p.keypoints_2d[:, 1])) / scale > 600]
         both += len(big) >= 2
+        regions.append(tuple(sorted(p.region_id for p in big)))
     assert both >= 95, f"both people found in {both} of 100 frames"
+    # each is followed by one region the whole clip, the man passing behind the woman included
+    assert max(set(regions), key=regions.count) == regions[0]
+    assert regions.count(regions[0]) >= 95, regions
 
 
 def test_metric_height_placement_puts_his_hips_at_the_reference_depth(single_run, reference):
