@@ -44,15 +44,19 @@ class RunContext:
 
 
 def _to_original(person: PersonFrame, scale: float) -> PersonFrame:
-    """A copy in pixels of the original frame (the weak-perspective camera is scale-free)."""
-    if scale == 1.0:
-        return dataclasses.replace(person)
-    inv = 1.0 / scale
-    return dataclasses.replace(
-        person,
-        box_xyxy=np.asarray(person.box_xyxy, np.float64) * inv,
-        keypoints_2d=np.asarray(person.keypoints_2d, np.float64) * inv,
-    )
+    """A copy in pixels of the original frame (the weak-perspective camera is scale-free).
+
+    A silhouette mask, if the backend made one, is dropped: it is not stored, and a chunk of
+    full-frame masks would hold hundreds of megabytes.
+    """
+    changes: dict[str, Any] = {}
+    if getattr(person, "segmentation", None) is not None:
+        changes["segmentation"] = None
+    if scale != 1.0:
+        inv = 1.0 / scale
+        changes["box_xyxy"] = np.asarray(person.box_xyxy, np.float64) * inv
+        changes["keypoints_2d"] = np.asarray(person.keypoints_2d, np.float64) * inv
+    return dataclasses.replace(person, **changes)
 
 
 class Pipeline:
