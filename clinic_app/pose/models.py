@@ -178,6 +178,9 @@ def _extract(wheel: Path, target: Path) -> dict[str, Path]:
             finally:
                 tmp.unlink(missing_ok=True)
             installed[name] = target / name
+        license_member = f"{WHEEL_PACKAGE}-{WHEEL_VERSION}.dist-info/LICENSE"
+        if license_member in names:  # the Apache-2.0 text the files are distributed under
+            (target / "LICENSE-mediapipe.txt").write_bytes(archive.read(license_member))
     return installed
 
 
@@ -210,7 +213,7 @@ def _write_notice(target: Path) -> None:
     if checkout is not None and checkout.resolve() != target.resolve():
         for name in _NOTICE_FILES:
             src = checkout / name
-            if src.is_file():
+            if src.is_file() and not (name.startswith("LICENSE") and (target / name).is_file()):
                 shutil.copyfile(src, target / name)
     if not (target / "MANIFEST.json").is_file():
         manifest = {

@@ -82,11 +82,12 @@ def test_altered_file_is_caught(tmp_path, real_models):
 
 
 def test_install_from_a_local_wheel(tmp_path, real_models):
-    wheel = _wheel_with(
-        tmp_path, {MODEL_FILES[n].wheel_path: p.read_bytes() for n, p in real_models.items()}
-    )
+    members = {MODEL_FILES[n].wheel_path: p.read_bytes() for n, p in real_models.items()}
+    members["mediapipe-0.10.14.dist-info/LICENSE"] = b"Apache License\nVersion 2.0 (test copy)\n"
+    wheel = _wheel_with(tmp_path, members)
     target = tmp_path / "models"
     installed = install_model_files(wheel=wheel, directory=target)
+    assert "(test copy)" in (target / "LICENSE-mediapipe.txt").read_text()
     assert set(installed) == set(MODEL_FILES)
     assert verify_model_files(target) == installed
     assert "Apache" in (target / "NOTICE").read_text()
