@@ -133,3 +133,14 @@ def test_a_finished_run_is_returned_unless_asked_again(database, done_run) -> No
     assert again.id not in (run.id, other_chunks.id) and again.status is RunStatus.DONE
     np.testing.assert_array_equal(stored_arrays(database, again.id)[(0, False)]["joints_3d"],
                                   arrays[(0, False)]["joints_3d"])
+
+
+def test_missing_model_files_stop_before_any_run_is_made(database, tmp_path, monkeypatch) -> None:
+    from clinic_app.domain.errors import ModelFilesMissing
+
+    rec = add_recording(database, add_session(database), shared_file(VIDEO))
+    monkeypatch.setenv("CLINIC_MODELS_DIR", str(tmp_path / "no-models"))
+    with pytest.raises(ModelFilesMissing) as info:
+        process_recording(database, rec.id, options=options(max_frames=2))
+    assert "clinic-app models install" in info.value.user_message
+    assert RunRepository(database).runs_for_recording(rec.id) == []
