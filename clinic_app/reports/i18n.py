@@ -112,7 +112,10 @@ _TEXT: dict[str, dict[str, str]] = {
     "flag.low-coverage": {"en": "low coverage", "pt": "cobertura baixa"},
     "flag.low-confidence": {"en": "low confidence", "pt": "confiança baixa"},
     "flag.implausible-bones": {"en": "implausible bone lengths", "pt": "ossos implausíveis"},
-    "flag.no-child": {"en": "child not found", "pt": "criança não encontrada"},
+    "flag.no-child": {"en": "child not identified (no track has the child's role; set the roles "
+                            "when reviewing the run)",
+                      "pt": "criança não identificada (nenhuma pista tem o papel de criança; "
+                            "defina os papéis na revisão)"},
     "left": {"en": "left", "pt": "esquerdo"},
     "right": {"en": "right", "pt": "direito"},
     "range": {"en": "range", "pt": "amplitude"},

@@ -43,6 +43,13 @@ def register_fonts() -> None:
     addMapping(FONT, 1, 0, FONT_BOLD)
 
 
+def _file_mode() -> int:
+    """The mode an ordinary new file gets (mkstemp's private 0600 would hide the report)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 def fmt(lang: str, value: float | None, unit: str = "") -> str:
     """A measure's value as the report prints it (decimal comma in Portuguese; "–" if none)."""
     if value is None or not math.isfinite(value):
@@ -343,6 +350,7 @@ def write_report_pdf(data: ReportData, path: str | os.PathLike[str]) -> Path:
             author="clinic_app", subject=data.child_code)
         footer = f"{data.child_code} - {i18n.text(data.lang, 'title')}"
         doc.build(story, canvasmaker=_numbered_canvas(data.lang, footer))
+        os.chmod(tmp, _file_mode())
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -165,6 +165,9 @@ def write_csv(results: Sequence[RecordingMeasures], path: str | os.PathLike[str]
             writer.writerow(header)
             for row in rows:
                 writer.writerow(["" if row[c] is None else row[c] for c in columns])
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # an ordinary file, not mkstemp's private 0600
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
