@@ -49,6 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     with FrameSource(args.clip, max_long_side=args.long_side) as source:
         frames = iter(source)
         n = 0
+        cpu_start = time.process_time()
         t_start = time.perf_counter()
         while n < args.frames:
             t0 = time.perf_counter()
@@ -62,6 +63,7 @@ def main(argv: list[str] | None = None) -> int:
             per_frame.append(time.perf_counter() - t1)
             n += 1
         wall = time.perf_counter() - t_start
+        cpu = time.process_time() - cpu_start
         size = source.size
     t, c = estimator.timings, estimator.counts
     print(f"clip {args.clip.name} at {size[0]}x{size[1]}, {n} frames, "
@@ -78,6 +80,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"postprocess      ms/frame   {1000 * t['postprocess'] / n:.2f}")
     print(f"estimate median  ms/frame   {1000 * statistics.median(per_frame):.2f}")
     print(f"total            ms/frame   {1000 * wall / n:.2f}   = {n / wall:.1f} fps")
+    print(f"process CPU      ms/frame   {1000 * cpu / n:.2f}   (all threads, decoding included; "
+          f"on {os.cpu_count()} idle cores the wall time is at best this / {os.cpu_count()})")
     if hasattr(os, "getloadavg"):
         print(f"load average (1 min) {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores "
               "(other work on the machine slows every figure)")
