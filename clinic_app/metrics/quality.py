@@ -1,7 +1,11 @@
 """Data-quality flags of one session: is this session's reconstruction trustworthy?
 
-A flagged session is still shown in the progress charts (marked), but it does not enter the
-trend line. Flags:
+A session with a *poor-quality* flag (POOR_FLAGS: low coverage, low confidence, no child) is
+still shown in the progress charts, marked, but does not enter the trend line. The bone-length
+flag is a caution printed with the session: it says the body's scale is off (distances and
+speeds in metres are then off by the same factor), while the angle, smoothness and imitation
+measures, which do not depend on the body's size, stay usable; dropping every such session
+would leave no trend at all for a backend whose bodies are adult-sized. Flags:
 
 - low-coverage: the child is reconstructed in less than MIN_CHILD_COVERAGE of the frames;
 - low-confidence: the median landmark confidence over the child's valid frames is below
@@ -30,6 +34,8 @@ LOW_COVERAGE = "low-coverage"
 LOW_CONFIDENCE = "low-confidence"
 IMPLAUSIBLE_BONES = "implausible-bones"
 NO_CHILD = "no-child"
+#: Flags that keep a session out of the trend lines.
+POOR_FLAGS = frozenset({LOW_COVERAGE, LOW_CONFIDENCE, NO_CHILD})
 
 
 @dataclass(frozen=True)
@@ -40,7 +46,8 @@ class Quality:
 
     @property
     def poor(self) -> bool:
-        return bool(self.flags)
+        """A flag of POOR_FLAGS is raised: show the session, but leave it out of trends."""
+        return any(f in POOR_FLAGS for f in self.flags)
 
 
 def median_bone_lengths(joints: np.ndarray, valid: np.ndarray, idx: JointIndex

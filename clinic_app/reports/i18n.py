@@ -44,15 +44,17 @@ _TEXT: dict[str, dict[str, str]] = {
     "charts": {"en": "Measures across sessions", "pt": "Medidas ao longo das sessões"},
     "charts_intro": {
         "en": "Filled points: sessions of good data quality (they define the trend line and its "
-              "shaded 95 % band). Hollow red points: sessions with a data-quality flag, shown but "
-              "not used for the trend.",
+              "shaded 95 % band). Hollow red points: sessions with low coverage or low confidence, "
+              "shown but not used for the trend. Implausible bone lengths are noted per session "
+              "and in the data-quality table; they scale distances and speeds, not angles.",
         "pt": "Pontos cheios: sessões com dados de boa qualidade (definem a reta de tendência e a "
-              "faixa de 95 %). Pontos vazios a vermelho: sessões com um alerta de qualidade, "
-              "mostradas mas não usadas na tendência.",
+              "faixa de 95 %). Pontos vazios a vermelho: sessões com cobertura ou confiança "
+              "baixas, mostradas mas não usadas na tendência. Ossos implausíveis são indicados "
+              "por sessão e na tabela de qualidade; afetam distâncias e velocidades, não ângulos.",
     },
     "chart_date": {"en": "session date", "pt": "data da sessão"},
     "chart_good": {"en": "good quality", "pt": "boa qualidade"},
-    "chart_poor": {"en": "quality flag", "pt": "alerta de qualidade"},
+    "chart_poor": {"en": "poor data", "pt": "dados fracos"},
     "chart_trend": {"en": "trend", "pt": "tendência"},
     "sessions": {"en": "Sessions", "pt": "Sessões"},
     "session_heading": {"en": "Session {day} (recording {recording})",

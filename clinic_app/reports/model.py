@@ -33,6 +33,7 @@ class ReportSession:
     focal_model: str  # a readable description, e.g. "f = 164.47 h + 135.23 px (paper)"
     values: dict[str, float]
     flags: tuple[str, ...] = ()
+    poor_quality: bool = False  # a flag that keeps the session out of the trends
     coverage_child: float = float("nan")  # %
     coverage_therapist: float = float("nan")  # %
     coverage_both: float = float("nan")  # %

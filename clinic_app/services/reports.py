@@ -95,7 +95,7 @@ def report_session(r: RecordingMeasures) -> ReportSession:
         backend=r.run.backend, backend_version=r.run.backend_version,
         placement=str(r.run.placement),
         focal_model=focal_description(dict(r.run.parameters or {}), str(r.run.placement)),
-        values=dict(m.values), flags=tuple(m.quality.flags),
+        values=dict(m.values), flags=tuple(m.quality.flags), poor_quality=m.quality.poor,
         coverage_child=m.values.get("coverage_child", math.nan),
         coverage_therapist=m.values.get("coverage_therapist", math.nan),
         coverage_both=m.values.get("coverage_both", math.nan),
@@ -130,7 +130,7 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
     progress = {}
     for key in REPORT_KEYS:
         points = [ProgressPoint(s.session_id, s.day, float(s.values.get(key, math.nan)),
-                                poor_quality=bool(s.flags), flags=s.flags) for s in sessions]
+                                poor_quality=s.poor_quality, flags=s.flags) for s in sessions]
         progress[key] = measure_progress(key, points)
     ages = [a for a in (_age_years(child.birth_year_month, s.day) for s in sessions)
             if a is not None]

@@ -91,6 +91,16 @@ def test_quality_flags() -> None:
     assert ok.flags == () and not ok.poor
     assert 0.85 < ok.bone_ratios["thigh"] < 1.15
     child = assess_quality(0.9, conf, adult_body, valid, idx, child_height_m=1.05)
-    assert child.flags == (IMPLAUSIBLE_BONES,)
+    assert child.flags == (IMPLAUSIBLE_BONES,) and not child.poor
     bad = assess_quality(0.3, conf * 0.4, adult_body, valid, idx, child_height_m=None)
-    assert bad.flags == (LOW_COVERAGE, LOW_CONFIDENCE)
+    assert bad.flags == (LOW_COVERAGE, LOW_CONFIDENCE) and bad.poor
+
+
+def test_bone_caution_alone_keeps_a_session_in_the_trends() -> None:
+    idx = joint_index("blazepose33")
+    n = 50
+    conf = np.full((n, 33), 0.9)
+    caution = assess_quality(0.9, conf, standing(n), np.ones(n, bool), idx, child_height_m=1.05)
+    assert caution.flags == (IMPLAUSIBLE_BONES,) and not caution.poor
+    poor = assess_quality(0.2, conf, standing(n), np.ones(n, bool), idx, child_height_m=1.05)
+    assert poor.poor

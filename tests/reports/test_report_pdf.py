@@ -75,6 +75,11 @@ def test_report_holds_the_code_and_the_numbers_in_the_database(history, tmp_path
     assert {"DejaVuSans", "DejaVuSans-Bold"} <= {n.split("+")[-1] for n in _embedded_fonts(pages)}
     _render_every_page(out, tmp_path, len(pages))
     assert not list(tmp_path.glob("*.part"))
+    import os
+
+    mask = os.umask(0)
+    os.umask(mask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~mask  # an ordinary file, readable as usual
 
 
 def test_portuguese_letter_report(history, tmp_path: Path) -> None:
