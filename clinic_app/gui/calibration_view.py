@@ -59,6 +59,8 @@ class ResidualPlot(QWidget):
             p.drawLine(xy(h0, 0), xy(h1, 0))
             p.drawText(4, int(h / 2 - (h / 2 - m / 2)) + 4, f"+{rmax:.0f}")
             p.drawText(4, int(h / 2 + (h / 2 - m / 2)) + 4, f"-{rmax:.0f}")
+            p.drawText(xy(h0 + 0.05, 0).toPoint().x() - 12, h - 4, f"{h0 + 0.05:.2f}")
+            p.drawText(xy(h1 - 0.05, 0).toPoint().x() - 12, h - 18, f"{h1 - 0.05:.2f}")
             for a, r, ok in zip(self._h, self._r, self._inl, strict=True):
                 if ok:
                     p.setPen(Qt.PenStyle.NoPen)

@@ -344,6 +344,18 @@ class PatientsController(QObject):
             self.view.facts.setText("")
             show_error(self.view, exc)
 
-        self.report_task = run_task(lambda task: export_report(self.db, code, path),
-                                    on_success=finished, on_failure=failed, name="report")
+        import inspect
+
+        takes_task = "task" in inspect.signature(export_report).parameters
+
+        def work(task):
+            if takes_task:
+                return export_report(self.db, code, path, task=task)
+            return export_report(self.db, code, path)
+
+        def progress(fraction: float, message: str) -> None:
+            self.view.facts.setText(f"Writing the report for {code}: {fraction * 100:.0f} % {message}")
+
+        self.report_task = run_task(work, on_success=finished, on_failure=failed,
+                                    on_progress=progress, name="report")
         return self.report_task

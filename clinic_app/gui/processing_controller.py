@@ -82,15 +82,19 @@ class ProcessingController(QObject):
         process = _service_process()
         accepted = inspect.signature(process).parameters
         given = {k: v for k, v in self._options().items() if v is not None}
-        kwargs = {k: v for k, v in given.items() if k in accepted and k != "options"}
         from clinic_app.services import processing as svc
 
         opts_cls = getattr(svc, "ProcessingOptions", None)
+        kwargs: dict[str, Any] = {}
         if opts_cls is not None and "options" in accepted:
             names = {f.name for f in dataclasses.fields(opts_cls)}
-            packed = {k: v for k, v in given.items() if k in names and k not in kwargs}
-            if packed:
-                kwargs["options"] = opts_cls(**packed)
+            packed = {k: v for k, v in given.items() if k in names}
+            kwargs = {k: v for k, v in given.items() if k in accepted and k not in names}
+            # the clinic's settings (suit colour, ...) first, then what this window chose
+            make = getattr(opts_cls, "from_settings", None) or opts_cls
+            kwargs["options"] = make(**packed)
+        else:
+            kwargs = {k: v for k, v in given.items() if k in accepted}
         return process(self.db, recording_id, task=task, **kwargs)
 
     def _frame_count(self, recording_id: int) -> int:

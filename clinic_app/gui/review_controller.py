@@ -19,10 +19,10 @@ from clinic_app.domain.errors import NotFound
 from clinic_app.domain.sessions import SessionRecording
 from clinic_app.domain.skeleton import SkeletonSeries
 from clinic_app.gui.errors import show_error
+from clinic_app.gui.frame_decoder import FrameDecoder
 from clinic_app.gui.review_view import ReviewView
 from clinic_app.gui.skeleton3d_view import PersonPose3D
 from clinic_app.gui.skeleton_style import ROLE_LABELS
-from clinic_app.gui.frame_decoder import FrameDecoder
 from clinic_app.gui.video_view import Overlay2D
 
 log = logging.getLogger(__name__)
@@ -98,6 +98,10 @@ class ReviewController(QObject):
         v.slider.blockSignals(True)
         v.slider.setRange(0, self.frame_count - 1)
         v.slider.blockSignals(False)
+        v.video.set_frame_size(recording.width, recording.height)
+        v.video.set_image(None, None)
+        v.view3d.reset_view()
+        v.top_view.reset_view()
         v.title.setText(f"{recording.file_path}  \u00b7  run {run_id}  \u00b7  "
                         f"{len(series)} tracked people")
         self._update_coverage()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
     QCheckBox,
     QHBoxLayout,
@@ -12,7 +13,6 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
     QWidget,
 )
-from PySide6.QtCore import Qt
 
 from clinic_app.gui.skeleton3d_view import Skeleton3DView
 from clinic_app.gui.video_view import TimelineView, VideoView
@@ -34,6 +34,7 @@ class ReviewView(QWidget):
         self.slider = QSlider(Qt.Orientation.Horizontal)
         self.slider.setToolTip("Drag to move through the recording")
         self.frame_label = QLabel("frame - / -")
+        self.frame_label.setMinimumWidth(130)
         self.filtered_box = QCheckBox("Smoothed")
         self.filtered_box.setToolTip("Show the temporally smoothed skeletons instead of the raw ones")
 

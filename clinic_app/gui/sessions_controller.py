@@ -12,7 +12,7 @@ import logging
 from pathlib import Path
 from typing import Any
 
-from PySide6.QtCore import QObject, Qt, Signal
+from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QPixmap
 from PySide6.QtWidgets import QFileDialog, QTableWidgetItem
 
@@ -205,8 +205,8 @@ class SessionsController(QObject):
 
     def open_import_preview(self, path: str) -> ImportPreviewDialog | None:
         """Probe the file and show its metadata and first frame; nothing is stored yet."""
-        from clinic_app.io.video import probe_video
         from clinic_app.gui.video_frames import thumbnail
+        from clinic_app.io.video import probe_video
 
         if self.selected_session() is None:
             show_error(self.view, InvalidInput("Select or create a session first; a recording belongs to a session."))

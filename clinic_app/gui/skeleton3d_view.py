@@ -47,6 +47,7 @@ class Skeleton3DView(QWidget):
         self.pitch_deg = 20.0
         self.zoom = 1.0
         self._pivot: np.ndarray | None = None
+        self._span_m = 3.5  # metres across the shorter side at zoom 1, fitted to the first data
         self._drag_from: QPointF | None = None
         self._top_extent = [-2.0, 2.0, 0.0, 5.0]  # x_min, x_max, z_min, z_max (grows, never jitters)
         self.setMinimumSize(240, 200)
@@ -63,7 +64,9 @@ class Skeleton3DView(QWidget):
             pts = np.concatenate([p.joints[np.isfinite(p.joints).all(axis=1)] for p in self._people])
             if pts.size:
                 if self._pivot is None:
-                    self._pivot = np.median(pts, axis=0)
+                    lo, hi = np.percentile(pts, 2, axis=0), np.percentile(pts, 98, axis=0)
+                    self._pivot = (lo + hi) / 2
+                    self._span_m = float(max(2.0, 1.25 * np.max(hi - lo)))
                 if self.mode == "top":
                     self._grow_top_extent(pts)
         self.update()
@@ -73,6 +76,8 @@ class Skeleton3DView(QWidget):
 
     def reset_view(self) -> None:
         self.yaw_deg, self.pitch_deg, self.zoom, self._pivot = -35.0, 20.0, 1.0, None
+        if self.mode == "top":
+            self._top_extent = [-2.0, 2.0, 0.0, 5.0]
         self.set_people(self._people)
         self.view_changed.emit()
 
@@ -101,7 +106,7 @@ class Skeleton3DView(QWidget):
         x = cy * p[:, 0] + sy * p[:, 2]
         z = -sy * p[:, 0] + cy * p[:, 2]
         y = cp * p[:, 1] - sp * z
-        scale = min(w, h) / 3.5 * self.zoom  # about 3.5 m across the shorter side
+        scale = min(w, h) / self._span_m * self.zoom
         return np.stack([w / 2 + x * scale, h / 2 + y * scale], axis=1)
 
     # --- painting ---------------------------------------------------------------------------
@@ -139,11 +144,11 @@ class Skeleton3DView(QWidget):
         painter.fillRect(QRectF(QPointF(*a[0]), QPointF(*a[1])), QColor(46, 204, 113, 40))
         painter.setPen(QPen(QColor(220, 220, 220), 1))
         for z in np.arange(math.ceil(z0), z1 + 1e-6, 0.5):
-            l = self.project(np.array([[x0, 0, z], [x1, 0, z]]))
-            painter.drawLine(QPointF(*l[0]), QPointF(*l[1]))
+            line = self.project(np.array([[x0, 0, z], [x1, 0, z]]))
+            painter.drawLine(QPointF(*line[0]), QPointF(*line[1]))
             if float(z).is_integer():
                 painter.setPen(QColor(130, 130, 130))
-                painter.drawText(QPointF(l[0][0] + 2, l[0][1] - 2), f"{z:.0f} m")
+                painter.drawText(QPointF(line[0][0] + 2, line[0][1] - 2), f"{z:.0f} m")
                 painter.setPen(QPen(QColor(220, 220, 220), 1))
         cam = self.project(np.zeros((1, 3)))[0]
         painter.setBrush(QBrush(QColor(60, 60, 60)))

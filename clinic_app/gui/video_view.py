@@ -35,6 +35,7 @@ class VideoView(QWidget):
         super().__init__(parent)
         self._image: QImage | None = None
         self.image_index: int | None = None  # which frame the picture is
+        self._frame_size: tuple[int, int] | None = None  # (w, h) px of the video
         self._overlays: list[Overlay2D] = []
         self.setMinimumSize(320, 240)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
@@ -44,6 +45,11 @@ class VideoView(QWidget):
         self._image = image
         self.image_index = index
         self._overlays = overlays
+        self.update()
+
+    def set_frame_size(self, width: int, height: int) -> None:
+        """The video's size, so skeletons are placed right before the first picture arrives."""
+        self._frame_size = (int(width), int(height))
         self.update()
 
     def set_image(self, image: QImage | None, index: int | None) -> None:
@@ -60,9 +66,12 @@ class VideoView(QWidget):
 
     def _frame_rect(self) -> tuple[QRectF, float]:
         """Where the frame is drawn in the widget, and the frame-to-widget scale."""
-        if self._image is None or self._image.isNull():
+        if self._image is not None and not self._image.isNull():
+            iw, ih = self._image.width(), self._image.height()
+        elif self._frame_size is not None:
+            iw, ih = self._frame_size
+        else:
             return QRectF(self.rect()), 1.0
-        iw, ih = self._image.width(), self._image.height()
         scale = min(self.width() / iw, self.height() / ih)
         w, h = iw * scale, ih * scale
         return QRectF((self.width() - w) / 2, (self.height() - h) / 2, w, h), scale
@@ -79,7 +88,8 @@ class VideoView(QWidget):
             painter.drawImage(rect, self._image)
         else:
             painter.setPen(QColor(200, 200, 200))
-            painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, "No recording open")
+            painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter,
+                             "Loading the picture\u2026" if self._frame_size else "No recording open")
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
         for ov in self._overlays:
             colour = role_colour(ov.role)

@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from clinic_app.domain.errors import Cancelled, InvalidInput, RecordingError
+from clinic_app.domain.errors import InvalidInput, RecordingError
 from clinic_app.domain.processing import PlacementMethod
 from clinic_app.services import settings as st
 

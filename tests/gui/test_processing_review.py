@@ -74,6 +74,7 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database,
     assert codes.shape[0] >= FRAMES and (codes[:FRAMES] > 0).all()
     review.step(1)
     assert review.current == 11
+    qtbot.waitUntil(lambda: window.review_view.video.image_index == 11, timeout=10_000)
     screenshot(window.review_view, "review")
     screenshot(window.review_view.view3d, "3d_free")
     screenshot(window.review_view.top_view, "3d_top")

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import datetime as dt
 
-import pytest
-
 from clinic_app.services import records
 from tests.conftest import shared_file
 from tests.gui.conftest import screenshot
