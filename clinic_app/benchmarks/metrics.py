@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import argparse
 import time
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 DESCRIPTION = "all motor-skill measures of a one-hour two-person session (target < 10 s)"
 TARGET_S = 10.0
@@ -32,6 +34,8 @@ def synthetic_person(n: int, fps: float, *, centre: tuple[float, float, float], 
 
     Arms swing sideways around 50 degrees of abduction by amplitude_deg (left, right).
     """
+    import numpy as np
+
     rng = np.random.default_rng(seed)
     t = np.arange(n) / fps
     j = np.zeros((n, 33, 3))
@@ -68,6 +72,8 @@ def synthetic_session(minutes: float, fps: float, seed: int = 0, progress: float
     progress 0..1 shapes the child as months of therapy would: a wider arm range (the right arm
     ahead of the left), steadier movement and a shorter imitation lag as it grows.
     """
+    import numpy as np
+
     from clinic_app.domain.skeleton import SkeletonSeries
 
     n = int(round(minutes * 60 * fps))
@@ -92,6 +98,8 @@ def synthetic_session(minutes: float, fps: float, seed: int = 0, progress: float
 
 
 def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
     from clinic_app.metrics.session_measures import compute_session_measures
 
     series, n = synthetic_session(args.minutes, args.fps)

@@ -17,8 +17,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 DESCRIPTION = "PDF progress report over 20 sessions (target < 15 s)"
 TARGET_S = 15.0
 
@@ -34,6 +32,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _populate(db, sessions: int, minutes: float, fps: float) -> None:
+    import numpy as np
+
     from clinic_app.benchmarks.metrics import synthetic_session
     from clinic_app.domain.skeleton import RoleCue, TrackChunk
     from clinic_app.persistence import records as stored
