@@ -66,7 +66,7 @@ def test_crop_and_back_projection_agree():
     patch = crop(frame, region, 256, replicate=False)
     ys, xs = np.nonzero(patch[..., 0] > 128)
     centre_norm = np.array([[xs.mean() + 0.5, ys.mean() + 0.5]]) / 256
-    np.testing.assert_allclose(crop_points_to_frame(centre_norm, region)[0], [400.5, 150.5], atol=1.5)
+    np.testing.assert_allclose(crop_points_to_frame(centre_norm, region)[0], [400, 150], atol=0.3)
 
 
 def test_world_rotation_is_a_rotation_about_the_camera_axis():
@@ -105,3 +105,24 @@ def test_heatmap_refinement_moves_points_to_the_local_peak():
     np.testing.assert_allclose(out[2], points[2])
     off = np.array([[1.5, 0.5], [0.5, 0.5], [0.5, 0.5]])  # joint 0 off the heatmap
     assert refine_from_heatmap(off, heat)[0].tolist() == [1.5, 0.5]
+
+
+@pytest.mark.parametrize("window", [Window(-420.0, 0.0, 1920.0), Window(130.0, 250.0, 648.0),
+                                    Window(-37.0, 1500.0, 700.0)])
+def test_detector_input_maps_frame_pixels_exactly(window):
+    """A bright square lands in the 224 px input where the decoding will put it back."""
+    from clinic_app.pose.blazepose.detector import INPUT_SIZE, PoseDetector
+
+    frame = np.zeros((1920, 1080, 3), np.uint8)
+    cx, cy = window.x0 + 0.37 * window.side, window.y0 + 0.61 * window.side
+    cx, cy = min(max(cx, 60), 1020), min(max(cy, 60), 1860)
+    frame[int(cy) - 40:int(cy) + 40, int(cx) - 40:int(cx) + 40] = 255
+    small = PoseDetector._downscale(frame, window).astype(float)[..., 0]
+    ys, xs = np.nonzero(small > 0)
+    w = small[ys, xs]
+    u, v = (xs * w).sum() / w.sum(), (ys * w).sum() / w.sum()
+    step = window.side / INPUT_SIZE
+    # decoding: input pixel u's centre is frame x0 + (u + 0.5) * step - 0.5 (OpenCV centres);
+    # the square's centre is at index int(cx) - 0.5
+    assert window.x0 + (u + 0.5) * step - 0.5 == pytest.approx(int(cx) - 0.5, abs=0.15 * step)
+    assert window.y0 + (v + 0.5) * step - 0.5 == pytest.approx(int(cy) - 0.5, abs=0.15 * step)

@@ -73,7 +73,9 @@ class PoseDetector:
         if k > 1.0:
             small = self._downscale(frame_bgr, window)
         else:
-            matrix = np.array([[k, 0.0, window.x0], [0.0, k, window.y0]])
+            # input pixel u covers [x0 + u k, x0 + (u + 1) k) of the frame; OpenCV pixel centres
+            matrix = np.array([[k, 0.0, window.x0 + 0.5 * k - 0.5],
+                               [0.0, k, window.y0 + 0.5 * k - 0.5]])
             small = cv2.warpAffine(
                 frame_bgr, matrix, (INPUT_SIZE, INPUT_SIZE),
                 flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
@@ -84,17 +86,37 @@ class PoseDetector:
 
     @staticmethod
     def _downscale(frame_bgr: np.ndarray, window: Window) -> np.ndarray:
-        """Area-averaged shrink of the window (warpAffine has no area filter)."""
+        """Area-averaged shrink of the window (warpAffine has no area filter).
+
+        The part of the window inside the frame is shrunk first (INTER_AREA, cheap), then laid
+        into the 224 x 224 input by an exact affine map, so padding never costs a frame-sized
+        copy and the decoded coordinates stay exact (window.x0 + u * side / 224).
+        """
         import cv2
 
         h, w = frame_bgr.shape[:2]
-        x0, y0 = int(round(window.x0)), int(round(window.y0))
-        side = int(round(window.side))
-        pad = (max(0, -y0), max(0, y0 + side - h), max(0, -x0), max(0, x0 + side - w))
-        part = frame_bgr[max(0, y0):min(h, y0 + side), max(0, x0):min(w, x0 + side)]
-        if any(pad):
-            part = cv2.copyMakeBorder(part, *pad, cv2.BORDER_CONSTANT, value=(0, 0, 0))
-        return cv2.resize(part, (INPUT_SIZE, INPUT_SIZE), interpolation=cv2.INTER_AREA)
+        k = INPUT_SIZE / window.side
+        px0, py0 = max(0, int(np.floor(window.x0))), max(0, int(np.floor(window.y0)))
+        px1 = min(w, int(np.ceil(window.x0 + window.side)))
+        py1 = min(h, int(np.ceil(window.y0 + window.side)))
+        part = frame_bgr[py0:py1, px0:px1]
+        new_w = max(1, int(round((px1 - px0) * k)))
+        new_h = max(1, int(round((py1 - py0) * k)))
+        small = cv2.resize(part, (new_w, new_h), interpolation=cv2.INTER_AREA)
+        sx, sy = new_w / (px1 - px0), new_h / (py1 - py0)
+        step = window.side / INPUT_SIZE
+        # input pixel (u, v) -> small pixel; pixel centres: (u + 0.5) * step - 0.5 in the frame
+        matrix = np.array(
+            [
+                [step * sx, 0.0, (window.x0 - px0 + 0.5 * step) * sx - 0.5],
+                [0.0, step * sy, (window.y0 - py0 + 0.5 * step) * sy - 0.5],
+            ]
+        )
+        return cv2.warpAffine(
+            small, matrix, (INPUT_SIZE, INPUT_SIZE),
+            flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+            borderMode=cv2.BORDER_CONSTANT, borderValue=(0, 0, 0),
+        )
 
     def raw_detections(self, frame_bgr: np.ndarray, window: Window) -> tuple[np.ndarray, np.ndarray]:
         """Scores (K,) and decoded boxes+keypoints (K, 12) in frame px above min_score."""
@@ -116,7 +138,8 @@ class PoseDetector:
             [np.stack([cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2], axis=1), kps.reshape(-1, 8)],
             axis=1,
         )
-        offset = np.tile([window.x0, window.y0], 6)
+        # normalised 0..1 spans the window's edges; frame px use OpenCV's pixel centres
+        offset = np.tile([window.x0, window.y0], 6) - 0.5
         return scores[keep].astype(np.float64), norm * window.side + offset
 
     def detect(self, frame_bgr: np.ndarray, windows: Sequence[Window]) -> list[Detection]:

@@ -57,17 +57,21 @@ def region_from_keypoints(
 
 
 def crop_to_frame_matrix(region: Region, out_size: int) -> np.ndarray:
-    """2x3 affine map from crop pixels (u, v) of an out_size square to frame pixels.
+    """2x3 affine map from crop pixel indices (u, v) of an out_size square to frame pixels.
 
-    Frame point = centre + size * R(rotation) @ ((u, v) / out_size - 0.5); mediapipe's
-    landmark projection uses the same rotation, so crop and back-projection agree.
+    Crop pixel u covers [u, u + 1) of the crop, so its centre is at (u + 0.5) / out_size of the
+    square: frame point = centre + size * R(rotation) @ ((u, v) + 0.5) / out_size - 0.5).
+    mediapipe's landmark projection uses the same rotation, so crop and back-projection
+    (crop_points_to_frame) agree. Frame points use OpenCV's convention (pixel centres at
+    integers), like the regions themselves.
     """
     c, s = math.cos(region.rotation), math.sin(region.rotation)
     k = region.size / out_size
+    shift = 0.5 * k - 0.5 * region.size  # (u + 0.5) * k - size / 2 at u = 0
     return np.array(
         [
-            [k * c, -k * s, region.cx - 0.5 * region.size * (c - s)],
-            [k * s, k * c, region.cy - 0.5 * region.size * (s + c)],
+            [k * c, -k * s, region.cx + shift * (c - s)],
+            [k * s, k * c, region.cy + shift * (s + c)],
         ],
         dtype=np.float64,
     )
