@@ -7,14 +7,14 @@ Cues, strongest first (each decision is recorded as a `RoleCue`):
    clinic's HSV range (OpenCV ranges, H 0..180; the authors' default [90, 140, 0] to
    [150, 255, 174]) in enough of its frames is the therapist; the other people are the child.
 3. **geometry**: where no suit is seen, the two recorded heights are tried both ways round on
-   the two main tracks. Scaled to its recorded height H, a person's feet lie at
-   y_feet = H * r in the camera frame, with r = (t_y + foot_y) / stature_own the foot height
-   in units of the body's own stature under eq. 1-2 (t_y and the body's own scale do not depend
-   on the focal length). Two people on one floor seen by a roughly level camera have the same
-   y_feet (the camera's height above the floor), posture notwithstanding: a seated child's
-   feet are still on the floor. The assignment whose two floor heights agree better, by a
-   clear margin over enough shared frames, wins. (A head-to-body proportion does not separate
-   children from adults: it is not used.)
+   the two main tracks. Each person is placed (with the run's own placer: CRMH-p's f comes
+   from the height, metric-height scales the body to it) under each assignment, and
+   clinic_app.geometry.floor scores it: the spread of the camera-to-floor distances the two
+   people's feet give under one shared floor pitch, plus how far the placed statures are from
+   the records. Feet stay on the floor when a child sits, so the floor term holds in any
+   posture. The assignment with the lower cost wins if it is lower by a clear margin over
+   enough shared frames. (A head-to-body proportion does not separate children from adults:
+   it is not used.)
 4. **only-person**: a single person in view, and the session has only one role to give.
 
 Everything else stays `unknown`. The evidence is accumulated frame by frame and kept in a
@@ -36,9 +36,8 @@ from clinic_app.domain.skeleton import PersonFrame, RoleCue
 from clinic_app.pose.tracking import torso_hsv
 
 UNKNOWN_ROLE = "unknown"
-_STATE_VERSION = 1
-_FOOT_JOINTS = ("left_ankle", "right_ankle", "left_heel", "right_heel")
-_MAX_GEOMETRY_SAMPLES = 5000  # per pair of tracks: enough for a median, bounded state size
+_STATE_VERSION = 2
+_MAX_GEOMETRY_SAMPLES = 3000  # per track: enough for medians, a bounded resume state
 
 
 @dataclass(frozen=True)
@@ -50,9 +49,10 @@ class RoleParams:
     suit_pixel_fraction: float = 0.3  # of the torso's pixels, for a frame to show the suit
     suit_frame_ratio: float = 0.5  # of a track's frames, for the track to be the therapist
     min_suit_frames: int = 3
-    geometry_min_frames: int = 10  # frames with both people seen
-    geometry_margin: float = 0.7  # the better assignment's floor mismatch below this x the other
-    mu: float = 2.0
+    geometry_min_frames: int = 10  # sampled frames with both people seen
+    geometry_stride: int = 3  # every n-th frame is placed both ways for the geometric cue
+    geometry_margin_m: float = 0.05  # the better assignment's cost lower by at least this
+    stature_weight: float = 1.0  # weight of the stature term against the floor term
 
     def __post_init__(self) -> None:
         for name in ("suit_hsv_low", "suit_hsv_high"):
@@ -82,34 +82,6 @@ def suit_fraction(hsv_pixels: np.ndarray, params: RoleParams) -> float:
     return float(inside.mean())
 
 
-def foot_height_ratio(person: PersonFrame, image_size: tuple[int, int], mu: float = 2.0) -> float:
-    """r = (t_y + foot_y) / own stature: the feet's height in the camera frame per metre of body.
-
-    Under eq. 1-2 the x and y of the translation do not depend on f (only the depth does), so
-    any focal length serves; scaling the body to a height H puts the feet at H * r.
-    NaN when the stature or the feet cannot be read.
-    """
-    from clinic_app.geometry.conventions import get_convention
-    from clinic_app.geometry.placement import translation_from_weak_perspective
-    from clinic_app.geometry.stature import estimate_stature_m
-
-    conv = get_convention(person.convention)
-    joints = np.asarray(person.joints_3d, np.float64)
-    feet = [conv.index(n) for n in _FOOT_JOINTS if conv.has(n)]
-    if not feet:
-        return math.nan
-    own = float(estimate_stature_m(joints, conv))
-    if not (np.isfinite(own) and own > 0):
-        return math.nan
-    t = translation_from_weak_perspective(
-        np.asarray(person.cam, np.float64), np.asarray(person.box_xyxy, np.float64),
-        image_size, 1000.0, mu,
-    )
-    foot_y = float(np.mean(joints[feet, 1]))
-    value = (float(t[1]) + foot_y) / own
-    return value if np.isfinite(value) else math.nan
-
-
 @dataclass
 class _TrackEvidence:
     frames: int = 0  # frames with a readable torso
@@ -129,13 +101,16 @@ class RoleAssigner:
     heights: dict[str, float | None]
     params: RoleParams = field(default_factory=RoleParams)
     manual: dict[int, str] = field(default_factory=dict)
+    placer: Any = None  # clinic_app.geometry.placement.Placer; None: no geometric cue
+    convention: str = "blazepose33"
     evidence: dict[int, _TrackEvidence] = field(default_factory=dict)
-    pairs: dict[str, list[list[float]]] = field(default_factory=dict)  # "a,b" -> [[r_a, r_b]...]
+    #: track -> rows [frame, foot xyz as child, stature as child, foot xyz as therapist,
+    #: stature as therapist] (metres, camera frame), every geometry_stride-th frame
+    placed: dict[int, list[list[float]]] = field(default_factory=dict)
 
-    def observe(self, people: list[PersonFrame], frame_bgr: np.ndarray | None,
-                image_size: tuple[int, int]) -> None:
-        """Add one frame's evidence; people must carry track ids (see Tracker.update)."""
-        ratios: dict[int, float] = {}
+    def observe(self, people: list[PersonFrame], frame_bgr: np.ndarray | None) -> None:
+        """Add one frame's suit evidence; people carry track ids (Tracker.update) and pixel
+        coordinates of `frame_bgr`."""
         for person in people:
             if person.track_id is None:
                 continue
@@ -146,15 +121,36 @@ class RoleAssigner:
                 ev.frames += 1
                 if suit_fraction(pixels, self.params) >= self.params.suit_pixel_fraction:
                     ev.suit_frames += 1
-            r = foot_height_ratio(person, image_size, self.params.mu)
-            if math.isfinite(r):
-                ratios[int(person.track_id)] = r
-        ids = sorted(ratios)
-        for i, a in enumerate(ids):
-            for b in ids[i + 1:]:
-                samples = self.pairs.setdefault(f"{a},{b}", [])
-                if len(samples) < _MAX_GEOMETRY_SAMPLES:
-                    samples.append([ratios[a], ratios[b]])
+
+    def observe_geometry(self, frame_index: int, people: list[PersonFrame],
+                         image_size: tuple[int, int]) -> None:
+        """Place each person under both recorded heights (every geometry_stride-th frame).
+
+        people and image_size in pixels of the original frame (what the placer expects).
+        """
+        hc, ht = self.heights.get(Role.CHILD), self.heights.get(Role.THERAPIST)
+        if self.placer is None or hc is None or ht is None or len(people) < 2:
+            return
+        if frame_index % max(1, self.params.geometry_stride):
+            return
+        from clinic_app.geometry.floor import foot_points
+        from clinic_app.geometry.placement import place_joints
+        from clinic_app.geometry.stature import estimate_stature_m
+
+        tracked = [dataclasses.replace(p) for p in people if p.track_id is not None]
+        if len(tracked) < 2:
+            return
+        row: dict[int, list[float]] = {int(p.track_id): [float(frame_index)] for p in tracked}
+        for h in (hc, ht):
+            joints = place_joints(self.placer, tracked, [h] * len(tracked), image_size)
+            feet = foot_points(joints, self.convention)
+            statures = estimate_stature_m(joints, self.convention)
+            for p, foot, st in zip(tracked, feet, statures, strict=True):
+                row[int(p.track_id)] += [float(v) for v in foot] + [float(st)]
+        for tid, values in row.items():
+            samples = self.placed.setdefault(tid, [])
+            if len(samples) < _MAX_GEOMETRY_SAMPLES and all(map(math.isfinite, values)):
+                samples.append(values)
 
     # -- decisions ------------------------------------------------------------------------
     def _suit_track(self) -> int | None:
@@ -174,19 +170,36 @@ class RoleAssigner:
                       key=lambda t: (-self.evidence[t].seen, t))
 
     def geometry_scores(self, a: int, b: int) -> tuple[float, float, int] | None:
-        """Median floor-height mismatch (m) with a as the child, and with a as the therapist."""
+        """Cost (m) with a as the child and b the therapist, the other way round, and the
+        number of shared frames; None without both heights or shared frames.
+
+        Cost = spread of the two people's camera-to-floor distances under one shared floor
+        pitch (geometry.floor.shared_floor_offsets) + stature_weight * mean |placed stature -
+        recorded height|.
+        """
+        from clinic_app.geometry.floor import shared_floor_offsets
+
         hc, ht = self.heights.get(Role.CHILD), self.heights.get(Role.THERAPIST)
         if hc is None or ht is None:
             return None
-        key, flip = (f"{a},{b}", False) if a < b else (f"{b},{a}", True)
-        samples = np.asarray(self.pairs.get(key, []), np.float64).reshape(-1, 2)
-        if flip:
-            samples = samples[:, ::-1]
-        if samples.shape[0] == 0:
+        ra = np.asarray(self.placed.get(a, []), np.float64).reshape(-1, 9)
+        rb = np.asarray(self.placed.get(b, []), np.float64).reshape(-1, 9)
+        shared, ia, ib = np.intersect1d(ra[:, 0], rb[:, 0], return_indices=True)
+        if shared.size == 0:
             return None
-        a_child = float(np.median(np.abs(hc * samples[:, 0] - ht * samples[:, 1])))
-        a_therapist = float(np.median(np.abs(ht * samples[:, 0] - hc * samples[:, 1])))
-        return a_child, a_therapist, int(samples.shape[0])
+        ra, rb = ra[ia], rb[ib]
+        child, therapist = slice(1, 4), slice(5, 8)
+
+        def cost(first: np.ndarray, first_col: slice, first_h: float, second: np.ndarray,
+                 second_col: slice, second_h: float) -> float:
+            offsets = shared_floor_offsets([first[:, first_col], second[:, second_col]])
+            st = [abs(float(np.median(first[:, first_col.stop])) - first_h),
+                  abs(float(np.median(second[:, second_col.stop])) - second_h)]
+            return float(np.std(offsets)) + self.params.stature_weight * float(np.mean(st))
+
+        a_child = cost(ra, child, hc, rb, therapist, ht)
+        a_therapist = cost(ra, therapist, ht, rb, child, hc)
+        return a_child, a_therapist, int(shared.size)
 
     def decide(self) -> dict[int, tuple[str, str]]:
         """track_id -> (role, cue) for every track seen so far (and every manual one)."""
@@ -216,11 +229,15 @@ class RoleAssigner:
             scores = self.geometry_scores(main[0], main[1])
             if scores is not None and scores[2] >= self.params.geometry_min_frames:
                 a_child, a_therapist, _ = scores
-                m = self.params.geometry_margin
-                if a_child < m * a_therapist:
+                p = self.params
+
+                def clearly(better: float, worse: float) -> bool:
+                    return better + p.geometry_margin_m <= worse
+
+                if clearly(a_child, a_therapist):
                     out[main[0]] = (Role.CHILD.value, RoleCue.GEOMETRY.value)
                     out[main[1]] = (Role.THERAPIST.value, RoleCue.GEOMETRY.value)
-                elif a_therapist < m * a_child:
+                elif clearly(a_therapist, a_child):
                     out[main[0]] = (Role.THERAPIST.value, RoleCue.GEOMETRY.value)
                     out[main[1]] = (Role.CHILD.value, RoleCue.GEOMETRY.value)
         elif len(main) == 1 and Role.THERAPIST.value not in self.heights:
@@ -234,7 +251,7 @@ class RoleAssigner:
         return {
             "version": _STATE_VERSION,
             "evidence": {str(t): dataclasses.asdict(e) for t, e in self.evidence.items()},
-            "pairs": {k: [list(map(float, s)) for s in v] for k, v in self.pairs.items()},
+            "placed": {str(t): [list(map(float, r)) for r in v] for t, v in self.placed.items()},
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
@@ -242,4 +259,4 @@ class RoleAssigner:
             raise InvalidInput("The saved role evidence is from another version; "
                                "process the recording again from the start.")
         self.evidence = {int(t): _TrackEvidence(**e) for t, e in state["evidence"].items()}
-        self.pairs = {k: [list(s) for s in v] for k, v in state["pairs"].items()}
+        self.placed = {int(t): [list(r) for r in v] for t, v in state["placed"].items()}

@@ -73,7 +73,8 @@ class Pipeline:
         self.chunk_frames = chunk_frames
         fps = float(ctx.recording.fps)
         self.tracker = Tracker(fps=fps, params=opts.tracker, convention=estimator.convention)
-        self.roles = RoleAssigner(heights=ctx.heights, params=opts.roles, manual=ctx.manual)
+        self.roles = RoleAssigner(heights=ctx.heights, params=opts.roles, manual=ctx.manual,
+                                  placer=ctx.placer, convention=estimator.convention)
         self.filter = StreamFilter(fps, opts.filter) if opts.filter is not None else None
         self.swaps = SwapRepair(convention=estimator.convention)
         self.stored_tracks: set[int] = set()
@@ -121,7 +122,7 @@ class Pipeline:
 
     def run_frames(self, source: Any) -> int:
         """Process the source's frames; returns how many were processed in this call."""
-        image_size = source.size
+        full_size = (int(self.ctx.recording.width), int(self.ctx.recording.height))
         processed = 0
         t_est0 = dict(self.estimator.timings)
         frames = iter(source)
@@ -140,12 +141,14 @@ class Pipeline:
             people = self.estimator.estimate(frame, index)
             t2 = time.perf_counter()
             people = self.tracker.update(index, people, frame)
-            self.roles.observe(people, frame, image_size)
+            self.roles.observe(people, frame)
             for p in people:
                 self.last_seen[int(p.track_id)] = index
+            originals = [_to_original(p, source.scale) for p in people]
+            self.roles.observe_geometry(index, originals, full_size)
             self._add("tracking", time.perf_counter() - t2)
             self._add("estimate", t2 - t1)
-            self.buffer.append((index, [_to_original(p, source.scale) for p in people]))
+            self.buffer.append((index, originals))
             processed += 1
             if self._may_cut(index + 1):
                 self.flush(index + 1)

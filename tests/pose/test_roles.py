@@ -9,10 +9,12 @@ import numpy as np
 import pytest
 
 from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.focal import PAPER_FOCAL_MODEL
 from clinic_app.domain.skeleton import PersonFrame, RoleCue
 from clinic_app.geometry.conventions import get_convention
-from clinic_app.geometry.stature import estimate_stature_m
-from clinic_app.pose.roles import RoleAssigner, RoleParams, foot_height_ratio, suit_fraction
+from clinic_app.geometry.floor import foot_points
+from clinic_app.geometry.placement import make_placer
+from clinic_app.pose.roles import RoleAssigner, RoleParams, suit_fraction
 
 CONV = get_convention("blazepose33")
 IMAGE = (640, 480)  # width, height
@@ -39,7 +41,6 @@ def _standing_body() -> np.ndarray:
 
 
 BODY = _standing_body()
-OWN = float(estimate_stature_m(BODY, CONV))
 
 
 def _person(track_id: int, box: tuple[float, float, float, float], cam_y: float = 0.0,
@@ -55,16 +56,23 @@ def _person(track_id: int, box: tuple[float, float, float, float], cam_y: float 
     )
 
 
-def _person_with_floor(track_id: int, x0: float, height_m: float, camera_height_m: float,
-                       size: float) -> PersonFrame:
-    """A person whose feet, scaled to height_m, are camera_height_m below the camera."""
-    s, mu = 0.9, 2.0
-    box = (x0, 240 - size / 2, x0 + size * 0.5, 240 + size / 2)  # centred vertically: c_y = h/2
-    target_r = camera_height_m / height_m
-    foot_y = float(np.mean(BODY[[27, 28, 29, 30], 1]))
-    t_y = target_r * OWN - foot_y
-    cam_y = 2 * s * t_y / mu  # eq. 1 with c_y = h/2: t_y = mu * cam_y / (2 s)
-    return _person(track_id, box, cam_y=cam_y, s=s)
+CRMH_P = make_placer("crmh-p", focal_model=PAPER_FOCAL_MODEL)
+SCENE = (1280, 720)  # width, height of the frame the geometric tests place people in
+
+
+def _on_floor(track_id: int, height_m: float, x_m: float, z_m: float) -> PersonFrame:
+    """A person whom CRMH-p with their true height places with the feet on a tilted floor.
+
+    The floor (camera frame, y down): y = 1.6 - 0.15 z, a camera looking slightly down.
+    """
+    mu, w, h = 2.0, SCENE[0], SCENE[1]
+    foot_rel = foot_points(BODY[None], CONV)[0]
+    t = np.array([x_m, 1.6 - 0.15 * z_m, z_m]) - foot_rel
+    f = PAPER_FOCAL_MODEL.focal_px(height_m)
+    alpha = 200.0
+    s = mu * f / (alpha * t[2])  # eq. 2 solved for s
+    cx, cy = w / 2 + t[0] * f / t[2], h / 2 + t[1] * f / t[2]  # eq. 1 with the box camera x, y = 0
+    return _person(track_id, (cx - 50, cy - 100, cx + 50, cy + 100), s=s)
 
 
 def _frame(people_colours: list[tuple[PersonFrame, tuple[int, int, int]]]) -> np.ndarray:
@@ -88,7 +96,7 @@ def test_therapist_found_by_the_blue_suit_and_child_is_the_other() -> None:
     roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
     for _ in range(10):
         child, therapist = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
-        roles.observe([child, therapist], _frame([(child, SHIRT_BGR), (therapist, SUIT_BGR)]), IMAGE)
+        roles.observe([child, therapist], _frame([(child, SHIRT_BGR), (therapist, SUIT_BGR)]))
     assert roles.decide() == {0: ("child", RoleCue.SUIT), 1: ("therapist", RoleCue.SUIT)}
 
 
@@ -100,36 +108,42 @@ def test_suit_range_is_configurable_per_clinic() -> None:
     for _ in range(10):
         a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
         frame = _frame([(a, (200, 200, 200)), (b, (20, 20, 200))])
-        default.observe([a, b], frame, IMAGE)
-        clinic.observe([a, b], frame, IMAGE)
+        default.observe([a, b], frame)
+        clinic.observe([a, b], frame)
     assert clinic.decide()[1] == ("therapist", RoleCue.SUIT)
     assert all(cue != RoleCue.SUIT for _, cue in default.decide().values())
 
 
+def _walk(roles: RoleAssigner, h0: float, h1: float, frames: int = 60) -> None:
+    """Track 0 (true height h0) and track 1 (h1) walk about the floor, nearer and further."""
+    for k in range(frames):
+        a = _on_floor(0, h0, -0.8 + 0.02 * k, 2.2 + 0.04 * k)
+        b = _on_floor(1, h1, 0.9 - 0.01 * k, 4.5 - 0.03 * k)
+        roles.observe([a, b], None)
+        roles.observe_geometry(k, [a, b], SCENE)
+
+
 def test_geometry_decides_when_no_suit_is_seen() -> None:
-    rng = np.random.default_rng(5)
-    roles = RoleAssigner(heights={"child": 1.10, "therapist": 1.75})
-    for _ in range(30):
-        cam_h = 1.0 + rng.normal(0, 0.01)
-        # Track 0 is the therapist here (listed first, seen as often): only geometry can tell.
-        therapist = _person_with_floor(0, 380, 1.75, cam_h, size=300 + rng.normal(0, 5))
-        child = _person_with_floor(1, 60, 1.10, cam_h, size=260 + rng.normal(0, 5))
-        roles.observe([therapist, child], None, IMAGE)
+    roles = RoleAssigner(heights={"child": 1.10, "therapist": 1.75}, placer=CRMH_P)
+    _walk(roles, 1.75, 1.10)  # track 0 is the therapist here: only geometry can tell
     a_child, a_therapist, n = roles.geometry_scores(1, 0)
-    assert n == 30 and a_child < 0.05 < a_therapist
+    assert n == 20 and a_child + 0.05 < a_therapist  # every 3rd of 60 frames
     assert roles.decide() == {0: ("therapist", RoleCue.GEOMETRY), 1: ("child", RoleCue.GEOMETRY)}
-
-
-def test_foot_height_ratio_scales_to_the_floor() -> None:
-    p = _person_with_floor(0, 100, 1.3, 0.9, size=280)
-    assert foot_height_ratio(p, IMAGE) * 1.3 == pytest.approx(0.9, abs=1e-4)
+    # The other way round, the other answer.
+    swapped = RoleAssigner(heights={"child": 1.10, "therapist": 1.75}, placer=CRMH_P)
+    _walk(swapped, 1.10, 1.75)
+    assert swapped.decide() == {0: ("child", RoleCue.GEOMETRY), 1: ("therapist", RoleCue.GEOMETRY)}
 
 
 def test_geometry_without_a_clear_margin_leaves_roles_unknown() -> None:
-    roles = RoleAssigner(heights={"child": 1.5, "therapist": 1.5})  # nothing to tell apart
-    for _ in range(20):
-        roles.observe([_person_with_floor(0, 380, 1.5, 1.0, 300),
-                       _person_with_floor(1, 60, 1.5, 1.0, 260)], None, IMAGE)
+    roles = RoleAssigner(heights={"child": 1.5, "therapist": 1.5}, placer=CRMH_P)
+    _walk(roles, 1.5, 1.5)  # nothing to tell apart
+    assert roles.decide() == {0: ("unknown", RoleCue.UNKNOWN), 1: ("unknown", RoleCue.UNKNOWN)}
+
+
+def test_without_a_placer_geometry_is_not_used() -> None:
+    roles = RoleAssigner(heights={"child": 1.10, "therapist": 1.75})
+    _walk(roles, 1.75, 1.10)
     assert roles.decide() == {0: ("unknown", RoleCue.UNKNOWN), 1: ("unknown", RoleCue.UNKNOWN)}
 
 
@@ -137,7 +151,7 @@ def test_manual_override_wins_over_the_suit() -> None:
     roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7}, manual={1: "child"})
     for _ in range(10):
         a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
-        roles.observe([a, b], _frame([(a, SHIRT_BGR), (b, SUIT_BGR)]), IMAGE)
+        roles.observe([a, b], _frame([(a, SHIRT_BGR), (b, SUIT_BGR)]))
     decided = roles.decide()
     assert decided[1] == ("child", RoleCue.MANUAL)
     assert decided[0] == ("therapist", RoleCue.MANUAL)
@@ -145,7 +159,7 @@ def test_manual_override_wins_over_the_suit() -> None:
 
 def test_single_person_in_a_session_without_therapist() -> None:
     roles = RoleAssigner(heights={"child": 1.1})
-    roles.observe([_person(4, (50, 100, 200, 400))], None, IMAGE)
+    roles.observe([_person(4, (50, 100, 200, 400))], None)
     assert roles.decide() == {4: ("child", RoleCue.ONLY_PERSON)}
 
 
@@ -153,7 +167,7 @@ def test_state_round_trip_gives_the_same_decision() -> None:
     roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
     for k in range(10):
         a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
-        roles.observe([a, b], _frame([(a, SHIRT_BGR), (b, SUIT_BGR if k % 3 else SHIRT_BGR)]), IMAGE)
+        roles.observe([a, b], _frame([(a, SHIRT_BGR), (b, SUIT_BGR if k % 3 else SHIRT_BGR)]))
     again = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
     again.set_state(json.loads(json.dumps(roles.get_state())))
     assert again.decide() == roles.decide()
