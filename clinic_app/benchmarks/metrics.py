@@ -104,19 +104,21 @@ def run(args: argparse.Namespace) -> int:
 
     series, n = synthetic_session(args.minutes, args.fps)
     compute_session_measures(series[:1], total_frames=min(n, 600))  # imports, not timed
-    times = []
+    times, cpu = [], []
     result = None
     for _ in range(max(1, args.repeat)):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         result = compute_session_measures(series, total_frames=n, child_height_m=1.05)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
     best = min(times)
     assert result is not None
     finite = sum(1 for v in result.values.values() if np.isfinite(v))
     print(f"session: {args.minutes:g} min at {args.fps:g} fps = {n} frames x 2 people")
     print(f"measures: {len(result.values)} values ({finite} finite), "
           f"{len(result.imitation.segments) if result.imitation else 0} imitation segments")
-    print(f"time: {best:.2f} s (best of {len(times)}; target < {TARGET_S:g} s for 60 min)")
+    print(f"time: {best:.2f} s wall, {min(cpu):.2f} s CPU (best of {len(times)}; "
+          f"target < {TARGET_S:g} s for 60 min)")
     print(f"rate: {2 * n / best:,.0f} person-frames/s")
     print(f"check: coverage child {result.values['coverage_child']:.1f} %, imitation lag "
           f"{result.values['imitation_lag']:.2f} s (built with 0.50 s)")

@@ -89,11 +89,11 @@ def run(args: argparse.Namespace) -> int:
         setup = time.perf_counter() - t0
         out = args.output or Path(tmp) / "report.pdf"
         write_report_pdf  # noqa: B018 - imported before timing, as the GUI has it loaded
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         data = build_report_data(db, "C001", lang=args.lang)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         write_report_pdf(data, out)
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         from pypdf import PdfReader
 
         pages = len(PdfReader(str(out)).pages)
@@ -102,7 +102,9 @@ def run(args: argparse.Namespace) -> int:
     frames = int(round(args.minutes * 60 * args.fps))
     print(f"history: {args.sessions} sessions x {args.minutes:g} min at {args.fps:g} fps "
           f"({frames} frames x 2 people each); set-up {setup:.1f} s (not timed)")
-    print(f"load series + all measures + trends: {t1 - t0:.2f} s")
-    print(f"PDF (charts, snapshots, layout): {t2 - t1:.2f} s, {pages} pages, {size_kb:.0f} KB")
-    print(f"total: {t2 - t0:.2f} s (target < {TARGET_S:g} s for 20 sessions)")
+    print(f"load series + all measures + trends: {t1 - t0:.2f} s wall, {c1 - c0:.2f} s CPU")
+    print(f"PDF (charts, snapshots, layout): {t2 - t1:.2f} s wall, {c2 - c1:.2f} s CPU, "
+          f"{pages} pages, {size_kb:.0f} KB")
+    print(f"total: {t2 - t0:.2f} s wall, {c2 - c0:.2f} s CPU "
+          f"(target < {TARGET_S:g} s for 20 sessions)")
     return 0

@@ -83,12 +83,15 @@ def densify(frames: np.ndarray, valid: np.ndarray, values: np.ndarray, fs: float
     observed = np.zeros(dense_frames.size, dtype=bool)
     dense[f - f[0]] = v
     observed[f - f[0]] = True
-    gaps = np.diff(f) - 1
-    max_fill = int(round(max_fill_s * fs))
-    for k in np.flatnonzero((gaps > 0) & (gaps <= max_fill)):
-        a, b = f[k] - f[0], f[k + 1] - f[0]
-        w = (np.arange(1, b - a) / (b - a)).reshape(-1, *([1] * (values.ndim - 1)))
-        dense[a + 1: b] = dense[a] * (1 - w) + dense[b] * w
+    missing = np.flatnonzero(~observed)
+    if missing.size:
+        seen = f - f[0]
+        nxt = np.searchsorted(seen, missing)  # the observed frame after each missing one
+        a, b = seen[nxt - 1], seen[nxt]
+        short = (b - a - 1) <= int(round(max_fill_s * fs))
+        p, a, b = missing[short], a[short], b[short]
+        w = ((p - a) / (b - a)).reshape(-1, *([1] * (values.ndim - 1)))
+        dense[p] = dense[a] * (1 - w) + dense[b] * w
     return dense_frames, dense, observed
 
 

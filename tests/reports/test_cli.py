@@ -49,6 +49,11 @@ def test_metrics_table_for_a_session_and_date_filter(history, capsys) -> None:
     assert len(json.loads(capsys.readouterr().out)) == 2
     assert main([*_db_arg(db), "metrics", "--child", CHILD, "--from", "03/2026"]) == 2
     assert "not a date; write it as YYYY-MM-DD" in capsys.readouterr().err
+    assert main([*_db_arg(db), "metrics", "--child", CHILD, "--csv", "/no/such/dir/m.csv"]) == 2
+    assert "/no/such/dir does not exist" in capsys.readouterr().err
+    assert main([*_db_arg(db), "metrics", "--child", CHILD, "--from", days[3].isoformat(),
+                 "--to", days[1].isoformat()]) == 2
+    assert "after the end date" in capsys.readouterr().err
 
 
 def test_report_command_writes_the_pdf(history, tmp_path: Path, capsys) -> None:
