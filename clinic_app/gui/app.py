@@ -17,8 +17,12 @@ def create_window(db: Any, **kwargs: Any):
     return MainWindow(db, **kwargs)
 
 
-def run_app(db_url: str | None = None, argv: list[str] | None = None) -> int:
-    """Open the database (upgraded to head) and run the window until it is closed."""
+def run_app(db_url: str | None = None, argv: list[str] | None = None,
+            quit_after_s: float | None = None) -> int:
+    """Open the database (upgraded to head) and run the window until it is closed.
+
+    `quit_after_s` closes the window after that many seconds (installer smoke tests).
+    """
     from PySide6.QtWidgets import QApplication, QMessageBox
 
     from clinic_app.gui.errors import describe, install_excepthooks
@@ -42,6 +46,10 @@ def run_app(db_url: str | None = None, argv: list[str] | None = None) -> int:
         return exc.exit_code
     window = create_window(db, settings=settings)
     window.show()
+    if quit_after_s is not None:
+        from PySide6.QtCore import QTimer
+
+        QTimer.singleShot(int(quit_after_s * 1000), window.close)
     code = app.exec()
     db.dispose()
     return int(code)

@@ -36,6 +36,18 @@ def _prepare(window, video):
     return rec
 
 
+def _expected_codes(series, n):
+    """Per frame: 1 child only, 2 therapist only, 3 both, 0 none (from the series' own roles)."""
+    child, therapist = np.zeros(n, bool), np.zeros(n, bool)
+    for s in series:
+        f = s.frames[s.valid]
+        if s.role == "child":
+            child[f] = True
+        elif s.role == "therapist":
+            therapist[f] = True
+    return child.astype(int) + 2 * therapist.astype(int)
+
+
 def _series(db, run_id):
     from clinic_app.persistence.repositories import SkeletonRepository
 
@@ -71,16 +83,28 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database,
     assert len(overlays) >= 2
     assert len(window.review_view.view3d.people()) == len(overlays)
     codes = window.review_view.timeline.coverage_codes()
-    assert codes.shape[0] >= FRAMES and (codes[:FRAMES] > 0).all()
+    assert codes.shape[0] == review.frame_count
+    np.testing.assert_array_equal(codes, _expected_codes(review.series, review.frame_count))
     review.step(1)
     assert review.current == 11
     qtbot.waitUntil(lambda: window.review_view.video.image_index == 11, timeout=10_000)
     screenshot(window.review_view, "review")
+    # scrubbing: skeletons follow at once, the picture catches up with the newest position
+    for k in (35, 5, 30, 20):
+        window.review_view.slider.setValue(k)
+        shown, expected = window.review_view.video.overlays(), review.people_at(k)[0]
+        assert [o.track_id for o in shown] == [o.track_id for o in expected]
+        for a, b in zip(shown, expected, strict=True):
+            np.testing.assert_array_equal(a.keypoints, b.keypoints)
+    qtbot.waitUntil(lambda: window.review_view.video.image_index == 20, timeout=10_000)
+    review.show_frame(11)
+    qtbot.waitUntil(lambda: window.review_view.video.image_index == 11, timeout=10_000)
     screenshot(window.review_view.view3d, "3d_free")
     screenshot(window.review_view.top_view, "3d_top")
 
     # click the first skeleton's box centre; the menu's choice stores a manual override
     target = overlays[0]
+    target_series = next(s for s in review.series if s.track_id == target.track_id)
     centre = window.review_view.video.to_widget(target.box_xyxy.reshape(2, 2)).mean(0)
     from PySide6.QtCore import QPointF
 
@@ -89,6 +113,9 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database,
     review.set_role(target.track_id, other)
     from clinic_app.persistence.repositories import SkeletonRepository
 
+    codes = window.review_view.timeline.coverage_codes()
+    frames = target_series.frames[target_series.valid]
+    assert (codes[frames] & (1 if other == "child" else 2)).all()  # the timeline shows it at once
     info = {t.track_id: t for t in SkeletonRepository(database).tracks(run.id)}
     assert info[target.track_id].manual_role == other and info[target.track_id].role == other
     review.reload()

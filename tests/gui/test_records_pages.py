@@ -195,9 +195,69 @@ def test_window_geometry_is_remembered(qtbot, database):
 
     w = MainWindow(database)
     qtbot.addWidget(w)
-    w.resize(760, 700)  # within the offscreen screen (800 x 800)
+    w.resize(790, 720)  # within the offscreen screen (800 x 800)
     w.show()
     w.close()
     w2 = MainWindow(database)
     qtbot.addWidget(w2)
-    assert (w2.width(), w2.height()) == (760, 700)
+    assert (w2.width(), w2.height()) == (790, 720)
+
+
+def test_drop_a_video_on_the_recordings_opens_the_preview(window, qtbot, database):
+    from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+    from PySide6.QtGui import QDropEvent
+
+    video = shared_file("pose2sim/single_cam02.mp4")
+    _add_people(window)
+    window.sessions.select_child("C017")
+    window.sessions.create_session("T02", dt.date(2026, 3, 2))
+    mime = QMimeData()
+    mime.setUrls([QUrl.fromLocalFile(str(video))])
+    table = window.sessions_view.recordings
+    event = QDropEvent(QPointF(10, 10), Qt.DropAction.CopyAction, mime,
+                       Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier)
+    table.dropEvent(event)
+    d = window.sessions.dialog
+    assert d is not None and d.isVisible() and str(video) == d.path.text()
+    d.buttons.accepted.emit()
+    assert [r.file_path for r in records.list_recordings(database)] == [str(video)]
+
+
+def test_keyboard_shortcuts_switch_pages_and_open_forms(window, qtbot):
+    from PySide6.QtCore import Qt
+
+    window.activateWindow()
+    qtbot.keyClick(window, Qt.Key.Key_4, Qt.KeyboardModifier.ControlModifier)
+    assert window.tabs.currentWidget() is window.review_view
+    qtbot.keyClick(window, Qt.Key.Key_1, Qt.KeyboardModifier.ControlModifier)
+    assert window.tabs.currentWidget() is window.patients_view
+    qtbot.keyClick(window, Qt.Key.Key_N, Qt.KeyboardModifier.ControlModifier)
+    assert window.patients.dialog is not None and window.patients.dialog.isVisible()
+    window.patients.dialog.reject()
+    assert window.patients_view.new_button.toolTip()  # tooltips in the clinic's words
+
+
+def test_processing_says_not_available_where_the_service_is_absent(window, monkeypatch):
+    import sys
+
+    from clinic_app.gui import errors
+
+    monkeypatch.setitem(sys.modules, "clinic_app.services.processing", None)
+    before = len(errors.last_shown)
+    assert not window.processing.enqueue(1)
+    assert "Processing is not available yet" in errors.last_shown[-1][0]
+    assert len(errors.last_shown) == before + 1 and not window.processing.queue.is_busy()
+
+
+def test_clinic_app_gui_starts_and_closes(tmp_path):
+    """The command a therapist's shortcut runs opens the window on a new database and exits 0."""
+    import os
+    import subprocess
+    import sys
+
+    db = tmp_path / "fresh.sqlite3"
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    proc = subprocess.run([sys.executable, "-m", "clinic_app", "--db", str(db), "gui", "--quit-after", "0.5"],
+                          capture_output=True, text=True, timeout=120, env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert db.is_file()  # created and migrated on start
