@@ -33,6 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--detect-interval", type=int, default=10)
     parser.add_argument("--no-tiles", action="store_true")
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--repeat", type=int, default=50,
+                        help="repetitions of the per-call timing on the first frame")
     args = parser.parse_args(argv)
     warnings.simplefilter("ignore")
 
@@ -58,6 +60,8 @@ def main(argv: list[str] | None = None) -> int:
             except StopIteration:
                 break
             decode_wait += time.perf_counter() - t0
+            if n == 0:
+                first_frame = frame
             t1 = time.perf_counter()
             people += len(estimator.estimate(frame, index))
             per_frame.append(time.perf_counter() - t1)
@@ -80,6 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"postprocess      ms/frame   {1000 * t['postprocess'] / n:.2f}")
     print(f"estimate median  ms/frame   {1000 * statistics.median(per_frame):.2f}")
     print(f"total            ms/frame   {1000 * wall / n:.2f}   = {n / wall:.1f} fps")
+    _per_call(estimator, first_frame, args.repeat)
     print(f"process CPU      ms/frame   {1000 * cpu / n:.2f}   (all threads, decoding included; "
           f"on {os.cpu_count()} idle cores the wall time is at best this / {os.cpu_count()})")
     if hasattr(os, "getloadavg"):
@@ -87,6 +92,30 @@ def main(argv: list[str] | None = None) -> int:
               "(other work on the machine slows every figure)")
     estimator.close()
     return 0
+
+
+def _per_call(estimator, frame, repeat: int) -> None:
+    """Min and median of one detector window and one landmark run (min ~ an idle machine)."""
+    import statistics
+
+    from clinic_app.pose.blazepose.detector import Window
+    from clinic_app.pose.blazepose.roi import Region
+
+    h, w = frame.shape[:2]
+    window = Window.letterboxed(w, h)
+    region = Region(w / 2, h / 2, 0.6 * max(w, h), 0.0)
+    for label, call in (
+        ("detector window ", lambda: estimator.detector.raw_detections(frame, window)),
+        ("landmark run    ", lambda: estimator.landmarks.run(frame, region)),
+    ):
+        call()
+        times = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            call()
+            times.append(1000 * (time.perf_counter() - t0))
+        print(f"{label} ms/call    min {min(times):.2f}  median {statistics.median(times):.2f}"
+              f"  ({repeat} calls, input preparation included)")
 
 
 if __name__ == "__main__":
