@@ -61,10 +61,12 @@ _TEXT: dict[str, dict[str, str]] = {
                         "pt": "Sessão {day} (gravação {recording})"},
     "session_meta": {
         "en": "Therapist: {therapist}. Activity: {activity}. Duration {duration}. Child's height on "
-              "record: {height}.",
+              "record: {height}. Imitation scored over {segments} segment(s) with both people.",
         "pt": "Terapeuta: {therapist}. Atividade: {activity}. Duração {duration}. Altura registada "
-              "da criança: {height}.",
+              "da criança: {height}. Imitação avaliada em {segments} segmento(s) com as duas "
+              "pessoas.",
     },
+    "confidence": {"en": "Conf.", "pt": "Conf."},
     "value": {"en": "Value", "pt": "Valor"},
     "none": {"en": "none", "pt": "nenhum"},
     "not_recorded": {"en": "not recorded", "pt": "não registado"},

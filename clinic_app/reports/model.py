@@ -37,6 +37,8 @@ class ReportSession:
     coverage_child: float = float("nan")  # %
     coverage_therapist: float = float("nan")  # %
     coverage_both: float = float("nan")  # %
+    median_confidence: float = float("nan")  # the child's landmarks, 0..1
+    imitation_segments: int = 0  # segments with both people that the imitation measure scored
 
 
 @dataclass(frozen=True)

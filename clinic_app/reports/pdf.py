@@ -255,7 +255,8 @@ def _sessions(data: ReportData, st, width: float) -> list:
                                     recording=s.recording_id)), st["h2"]))
         out.append(Paragraph(_esc(t("session_meta", therapist=s.therapist_code or
                                     t("not_recorded"), activity=s.activity or "–",
-                                    duration=f"{minutes}:{secs:02d}", height=height)
+                                    duration=f"{minutes}:{secs:02d}", height=height,
+                                    segments=s.imitation_segments)
                                   + f" {t('flags')}: {flags}."), st["small"]))
         pairs = [(i18n.measure_label(lang, k), s.values.get(k), measure_def(k).unit)
                  for k in REPORT_KEYS]
@@ -297,21 +298,22 @@ def _methods(data: ReportData, st, width: float) -> list:
     lang = data.lang
     t = lambda key, **kw: i18n.text(lang, key, **kw)  # noqa: E731
     rows = [[t("date"), "#", t("backend"), t("placement"), t("focal_model"),
-             t("coverage_child"), t("coverage_therapist"), t("coverage_both"), t("flags")]]
+             t("coverage_child"), t("coverage_therapist"), t("coverage_both"), t("confidence"),
+             t("flags")]]
     for s in data.sessions:
         rows.append([
             fmt_date(s.day), str(s.recording_id),
             Paragraph(_esc(f"{s.backend} {s.backend_version}".strip()), st["cell"]),
             s.placement, Paragraph(_esc(s.focal_model), st["cell"]),
             fmt(lang, s.coverage_child, "%"), fmt(lang, s.coverage_therapist, "%"),
-            fmt(lang, s.coverage_both, "%"),
+            fmt(lang, s.coverage_both, "%"), fmt(lang, s.median_confidence, ""),
             Paragraph(_esc(", ".join(i18n.flag_label(lang, f) for f in s.flags) or t("none")),
                       st["cell"]),
         ])
     w = width
     return [Paragraph(_esc(t("methods")), st["h1"]), Paragraph(_esc(t("methods_text")), st["small"]),
-            _table(rows, [0.11 * w, 0.05 * w, 0.14 * w, 0.09 * w, 0.2 * w, 0.09 * w, 0.1 * w,
-                          0.08 * w, 0.14 * w], font_size=6.8)]
+            _table(rows, [0.11 * w, 0.04 * w, 0.12 * w, 0.1 * w, 0.19 * w, 0.08 * w, 0.1 * w,
+                          0.07 * w, 0.06 * w, 0.13 * w], font_size=6.8)]
 
 
 def write_report_pdf(data: ReportData, path: str | os.PathLike[str]) -> Path:

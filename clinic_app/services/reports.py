@@ -99,6 +99,8 @@ def report_session(r: RecordingMeasures) -> ReportSession:
         coverage_child=m.values.get("coverage_child", math.nan),
         coverage_therapist=m.values.get("coverage_therapist", math.nan),
         coverage_both=m.values.get("coverage_both", math.nan),
+        median_confidence=m.quality.median_confidence,
+        imitation_segments=len(m.imitation.segments) if m.imitation else 0,
     )
 
 
