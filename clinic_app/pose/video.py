@@ -82,13 +82,19 @@ class FrameSource:
             if not cap.isOpened():
                 self._put(RecordingError(f"{self.path.name} can no longer be opened as a video."))
                 return
-            if self.start_frame:
-                # Seeking by frame number is exact for the intra-coded streams we meet only
-                # sometimes; grabbing forward is slower but always lands on the right frame.
-                for _ in range(self.start_frame):
-                    if not cap.grab():
-                        break
-            while not self._stop.is_set():
+            if self.start_frame >= self.info.frame_count:
+                self._put(_END)  # a finished run resumed: nothing left to read
+                return
+            readable = True
+            # Seeking by frame number is exact for the intra-coded streams we meet only
+            # sometimes; grabbing forward is slower but always lands on the right frame.
+            for skipped in range(self.start_frame):
+                if self._stop.is_set():
+                    return
+                if not cap.grab():
+                    index, readable = skipped, False
+                    break
+            while readable and not self._stop.is_set():
                 ok, frame = cap.read()
                 if not ok or frame is None:
                     break

@@ -91,3 +91,20 @@ def test_close_while_iterating_stops_the_reader(tmp_path):
     next(it)
     source.close()
     assert source._thread is not None and not source._thread.is_alive()
+
+
+def test_start_at_or_past_the_end_yields_nothing():
+    path = shared_file("pose2sim/single_cam01.mp4")
+    with FrameSource(path, start_frame=100, max_long_side=200) as source:
+        assert list(source) == []
+
+
+def test_resuming_a_truncated_file_past_its_readable_part_says_so(tmp_path):
+    whole = tmp_path / "whole.avi"
+    _mjpg_copy(shared_file("pose2sim/single_cam01.mp4"), whole)
+    data = whole.read_bytes()
+    cut = tmp_path / "cut.avi"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(RecordingError, match=r"only \d+ of its 30 frames could be read"):
+        with FrameSource(cut, start_frame=25) as source:
+            list(source)
