@@ -107,11 +107,14 @@ def person_values(track: PersonTrack, idx: JointIndex) -> dict[str, float]:
 
 
 def compute_session_measures(series: Sequence[SkeletonSeries], total_frames: int | None = None,
-                             child_height_m: float | None = None) -> SessionMeasures:
+                             child_height_m: float | None = None,
+                             person_roles: Sequence[str] = ROLES) -> SessionMeasures:
     """Every measure of one processed recording.
 
     total_frames: the recording's frame count (coverage's denominator); default the span of the
     stored frames. child_height_m: the child's height on the session date (bone-length check).
+    person_roles: whose PERSON_MEASURES to compute (a report about the child needs only the
+    child's; the others are NaN).
     """
     tracks = {role: merge_role(series, role) for role in ROLES}
     fps = next((float(s.fps) for s in series if s.fps), 30.0)
@@ -123,6 +126,7 @@ def compute_session_measures(series: Sequence[SkeletonSeries], total_frames: int
     for role, track in tracks.items():
         if track is not None:
             indices[role] = joint_index(track.convention)
+        if track is not None and role in person_roles:
             for key, value in person_values(track, indices[role]).items():
                 values[f"{role}.{key}"] = value
         else:

@@ -23,7 +23,11 @@ from clinic_app.domain.processing import ProcessingRun
 from clinic_app.domain.sessions import SessionRecording, TherapySession
 from clinic_app.domain.task import TaskContext
 from clinic_app.metrics.catalogue import PERSON_MEASURES, SESSION_MEASURES, measure_def
-from clinic_app.metrics.session_measures import SessionMeasures, compute_session_measures
+from clinic_app.metrics.session_measures import (
+    ROLES,
+    SessionMeasures,
+    compute_session_measures,
+)
 from clinic_app.persistence.database import Database
 
 
@@ -52,8 +56,8 @@ def _therapist_codes(db: Database) -> dict[int, str]:
 
 
 def _measure_recordings(db: Database, child: Patient, sessions: Iterable[TherapySession],
-                        therapists: dict[int, str], task: TaskContext | None = None
-                        ) -> list[RecordingMeasures]:
+                        therapists: dict[int, str], task: TaskContext | None = None,
+                        person_roles: Sequence[str] = ROLES) -> list[RecordingMeasures]:
     from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
     from clinic_app.services import records
 
@@ -75,7 +79,7 @@ def _measure_recordings(db: Database, child: Patient, sessions: Iterable[Therapy
             series = skeletons.load_run_series(run.id)
             measures = compute_session_measures(
                 series, total_frames=recording.frame_count,
-                child_height_m=height.height_m if height else None)
+                child_height_m=height.height_m if height else None, person_roles=person_roles)
             out.append(RecordingMeasures(
                 session=session, child_code=child.code,
                 therapist_code=therapists.get(session.therapist_id or -1),
@@ -95,9 +99,13 @@ def session_measures(db: Database, session_id: int) -> list[RecordingMeasures]:
 
 
 def child_measures(db: Database, child_code: str, date_from: dt.date | None = None,
-                   date_to: dt.date | None = None, task: TaskContext | None = None
-                   ) -> list[RecordingMeasures]:
-    """The measures of every processed recording of a child's sessions in [from, to], by date."""
+                   date_to: dt.date | None = None, task: TaskContext | None = None,
+                   person_roles: Sequence[str] = ROLES) -> list[RecordingMeasures]:
+    """The measures of every processed recording of a child's sessions in [from, to], by date.
+
+    person_roles: whose own measures (ranges, smoothness, activity) to compute; the pair's and
+    the recording's are always computed.
+    """
     from clinic_app.services import records
 
     if date_from and date_to and date_from > date_to:
@@ -110,7 +118,7 @@ def child_measures(db: Database, child_code: str, date_from: dt.date | None = No
                 if (date_from is None or s.session_date >= date_from)
                 and (date_to is None or s.session_date <= date_to)]
     sessions.sort(key=lambda s: (s.session_date, s.id or 0))
-    return _measure_recordings(db, child, sessions, _therapist_codes(db), task)
+    return _measure_recordings(db, child, sessions, _therapist_codes(db), task, person_roles)
 
 
 #: Columns of a flat measures row before the measure values.

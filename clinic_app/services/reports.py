@@ -117,7 +117,9 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
         raise InvalidInput(f"The paper size must be one of {', '.join(PAPER_SIZES)}, "
                            f"not {paper!r}.")
     child = records.get_patient(db, child_code)
-    results = child_measures(db, child.code, date_from, date_to, task=task)
+    # the report shows the child's own measures and the pair's: the therapist's are not needed
+    results = child_measures(db, child.code, date_from, date_to, task=task,
+                             person_roles=("child",))
     if not results:
         period = ""
         if date_from or date_to:

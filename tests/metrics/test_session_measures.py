@@ -104,3 +104,16 @@ def test_bone_caution_alone_keeps_a_session_in_the_trends() -> None:
     assert caution.flags == (IMPLAUSIBLE_BONES,) and not caution.poor
     poor = assess_quality(0.2, conf, standing(n), np.ones(n, bool), idx, child_height_m=1.05)
     assert poor.poor
+
+
+def test_person_measures_only_for_the_roles_asked() -> None:
+    n = 300
+    pair = [series(_waving(n, (0, 0, 2.5)), "child"),
+            series(_waving(n, (1, 0, 2.5)), "therapist", track_id=2)]
+    both = compute_session_measures(pair, total_frames=n)
+    child_only = compute_session_measures(pair, total_frames=n, person_roles=("child",))
+    assert np.isnan(child_only.values["therapist.left_elbow_flexion_rom"])
+    assert np.isfinite(both.values["therapist.left_elbow_flexion_rom"])
+    for key, value in both.values.items():
+        if not key.startswith("therapist."):
+            assert child_only.values[key] == pytest.approx(value, nan_ok=True), key
