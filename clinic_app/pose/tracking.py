@@ -217,37 +217,38 @@ class Tracker:
         return self._perm
 
     # -- matching ---------------------------------------------------------------------
-    def _keypoint_distance(self, track: _Track, kp: np.ndarray, conf: np.ndarray,
-                           perm: np.ndarray | None, shift: np.ndarray | None = None) -> float:
-        """Mean distance (px) of joints confident in both, nan if fewer than three are.
-
-        `shift` (px) moves the track's last keypoints to where its velocity predicts them.
-        """
-        if perm is not None:
-            kp, conf = kp[perm], conf[perm]
-        both = (conf >= _CONF_MIN) & (track.confidences >= _CONF_MIN)
-        if int(both.sum()) < 3:
-            return math.nan
-        ref = track.keypoints[both] if shift is None else track.keypoints[both] + shift
-        return float(np.mean(np.linalg.norm(kp[both] - ref, axis=1)))
+    def _keypoint_distances(self, people: list[PersonFrame], frame_index: int,
+                            perm: np.ndarray) -> np.ndarray:
+        """(N people, T tracks) mean distance (px) of the joints confident in both, each track's
+        keypoints moved to where its velocity predicts them; the smaller of the distances with
+        and without a left/right flip; nan where fewer than three joints are shared."""
+        kp = np.stack([np.asarray(q.keypoints_2d, np.float64) for q in people])  # (N, J, 2)
+        conf = np.stack([np.asarray(q.confidences, np.float64) for q in people]) >= _CONF_MIN
+        lost = np.array([frame_index - t.last_frame for t in self.tracks], np.float64)
+        ref = np.stack([t.keypoints + t.velocity * n for t, n in zip(self.tracks, lost, strict=True)])
+        ref_ok = np.stack([t.confidences for t in self.tracks]) >= _CONF_MIN  # (T, J)
+        out = []
+        for k, c in ((kp, conf), (kp[:, perm], conf[:, perm])):
+            both = c[:, None, :] & ref_ok[None, :, :]  # (N, T, J)
+            dist = np.linalg.norm(k[:, None] - ref[None], axis=-1)
+            count = both.sum(-1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                mean = np.where(both, dist, 0.0).sum(-1) / count
+            out.append(np.where(count >= 3, mean, np.nan))
+        return np.fmin(out[0], out[1])
 
     def _cost(self, track: _Track, person: PersonFrame, hist: np.ndarray | None,
-              frame_index: int, perm: np.ndarray) -> float:
+              frame_index: int, d_keypoints: float) -> float:
         p = self.params
         lost = frame_index - track.last_frame
         predicted = track.box + np.tile(track.velocity * lost, 2)
         alpha = max(1.0, float(np.max(track.box[2:] - track.box[:2])))
         allowance = alpha * (1.0 + p.lost_growth_per_s * (lost - 1) / self.fps)
         box = np.asarray(person.box_xyxy, np.float64)
-        kp = np.asarray(person.keypoints_2d, np.float64)
-        conf = np.asarray(person.confidences, np.float64)
-        shift = track.velocity * lost
-        d_plain = self._keypoint_distance(track, kp, conf, None, shift)
-        d_flip = self._keypoint_distance(track, kp, conf, perm, shift)
-        if math.isnan(d_plain):  # too few joints: box centres stand in
+        if math.isnan(d_keypoints):  # too few joints: box centres stand in
             d = float(np.linalg.norm((box[:2] + box[2:]) / 2 - (predicted[:2] + predicted[2:]) / 2))
         else:
-            d = min(d_plain, d_flip)
+            d = d_keypoints
         nd = d / allowance
         if nd >= 1.0:
             return math.inf
@@ -284,9 +285,10 @@ class Tracker:
         if people and self.tracks:
             perm = self._permutation(np.asarray(people[0].keypoints_2d).shape[0])
             cost = np.full((len(people), len(self.tracks)), 1e6)
+            dists = self._keypoint_distances(people, frame_index, perm)
             for i, person in enumerate(people):
                 for k, track in enumerate(self.tracks):
-                    c = self._cost(track, person, hists[i], frame_index, perm)
+                    c = self._cost(track, person, hists[i], frame_index, float(dists[i, k]))
                     if math.isfinite(c):
                         cost[i, k] = c
             rows, cols = linear_sum_assignment(cost)
