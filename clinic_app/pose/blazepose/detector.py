@@ -1,6 +1,7 @@
 """The BlazePose person detector: any square window of a frame -> every person in it.
 
-pose_detection.tflite sees 224 x 224 RGB in [-1, 1] and predicts, per anchor, a face box and four
+pose_detection.tflite sees 224 x 224 RGB in [-1, 1] and predicts, per anchor, a box around the
+head (the detector is face-anchored; it is used only to merge duplicates) and four
 keypoints (0 hip centre, 1 a point on the circle around the whole body, 2 shoulder centre,
 3 a point on the circle around the upper body) plus a score logit. Constants follow
 mediapipe 0.10.14's pose_detection_cpu graph (TensorsToDetectionsCalculator: x/y/w/h scale 224,
@@ -43,7 +44,7 @@ class Window:
 class Detection:
     """One person found by the detector, in frame pixels."""
 
-    box_xyxy: np.ndarray  # (4,) the face box
+    box_xyxy: np.ndarray  # (4,) the box around the head
     keypoints: np.ndarray  # (4, 2)
     score: float
 
