@@ -293,3 +293,39 @@ def test_partly_hidden_man_is_still_followed():
     estimator.close()
     # measured 67 of 80 (56 without the every-frame search after a loss)
     assert found >= 60, f"the man was found in {found} of 80 frames behind the board"
+
+
+def test_second_view_man_found_and_placed_up_to_left_right_labels(reference):
+    """single_cam02 (4.1 m away): found in every frame; joints right up to whole-body swaps.
+
+    The model labels the man left-for-right in about a third of this view's frames (he is
+    seen from the side and behind); undoing such swaps over time is the tracker's job
+    (clinic_app.pose.swaps), so here each frame is scored with the better of both labellings.
+    """
+    from clinic_app.io.pose2sim_calibration import read_pose2sim_calibration
+    from clinic_app.io.trc import read_trc
+    from clinic_app.pose.blazepose.backend import FLIP_INDEX
+
+    trc = read_trc(shared_file("pose2sim/single_triangulated.trc"))
+    camera = read_pose2sim_calibration(shared_file("pose2sim/calibration.toml"))["cam_02"]
+    columns = [trc.markers.index(n) for n in BODY25B_TO_BLAZEPOSE]
+    ref_px = camera.project(trc.points[..., [2, 0, 1]])[:, columns]
+    index = np.array(list(BODY25B_TO_BLAZEPOSE.values()))
+    scale, _, frames = _run(shared_file("pose2sim/single_cam02.mp4"))
+    errors, swapped = [], 0
+    for i, people in enumerate(frames):
+        best = None
+        for person in people:
+            plain = np.linalg.norm(person.keypoints_2d[index] / scale - ref_px[i], axis=1).mean()
+            flipped = np.linalg.norm(
+                person.keypoints_2d[FLIP_INDEX][index] / scale - ref_px[i], axis=1
+            ).mean()
+            if best is None or min(plain, flipped) < best[0]:
+                best = (min(plain, flipped), flipped < plain)
+        if best is not None and best[0] < 2 * MAN_MEAN_ERROR_PX:
+            errors.append(best[0])
+            swapped += best[1]
+    assert len(errors) >= 95, f"the man was found in {len(errors)} of 100 frames"
+    assert np.median(errors) < MAN_MEDIAN_ERROR_PX, np.median(errors)
+    assert (np.array(errors) < MAN_MEAN_ERROR_PX).mean() >= 0.95
+    assert swapped < 50  # measured 33: mostly right, as the swap repair assumes
