@@ -82,18 +82,19 @@ def best_lag(child: np.ndarray, therapist: np.ndarray, max_lag: int, min_overlap
              ) -> tuple[int, float]:
     """(lag in samples, mean distance) minimising mean |child[t+lag] - therapist[t]|.
 
-    Lags are tried from the smallest |lag| outwards and a longer lag must be better by more than
-    LAG_TIE_FRACTION: a periodic gesture (waving) matches at every period, and the shortest
-    of those lags is the imitation's delay.
+    Every lag is scored on the same window of the therapist's series (the middle, max_lag
+    samples in from each end), so that no lag wins by comparing a different part of the
+    movement. Lags are tried from the smallest |lag| outwards and a longer lag must be better
+    by more than LAG_TIE_FRACTION: a periodic gesture (waving) matches at every period, and
+    the shortest of those lags is the imitation's delay.
     """
     n = child.shape[0]
+    max_lag = max(0, min(max_lag, (n - min_overlap) // 2))
+    window = therapist[max_lag: n - max_lag]
     best = (0, float("inf"))
     for lag in sorted(range(-max_lag, max_lag + 1), key=lambda x: (abs(x), x)):
-        c = child[max(lag, 0): n + min(lag, 0)]
-        t = therapist[max(-lag, 0): n - max(lag, 0)]
-        if c.shape[0] < min_overlap:
-            continue
-        d = float(np.mean(np.linalg.norm(c - t, axis=1)))
+        c = child[max_lag + lag: n - max_lag + lag]
+        d = float(np.mean(np.linalg.norm(c - window, axis=1)))
         if d < best[1] * (1 - LAG_TIE_FRACTION) - 1e-9:
             best = (lag, d)
     return best

@@ -192,7 +192,7 @@ def _summary(data: ReportData, st, width: float) -> list:
     w = width
     return [Paragraph(_esc(t("summary")), st["h1"]), Paragraph(_esc(t("summary_intro")),
                                                                st["small"]),
-            _table(rows, [0.36 * w, 0.07 * w, 0.1 * w, 0.1 * w, 0.3 * w, 0.07 * w])]
+            _table(rows, [0.34 * w, 0.09 * w, 0.1 * w, 0.1 * w, 0.3 * w, 0.07 * w])]
 
 
 def chart_groups() -> list[list[str]]:

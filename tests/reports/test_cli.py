@@ -29,6 +29,9 @@ def test_metrics_for_a_child_as_json_and_csv(history, tmp_path: Path, capsys) ->
         assert row["measures"]["child.left_shoulder_abduction_peak"] == pytest.approx(value)
         assert row["frames"]["total"] == ref.recording.frame_count
     assert rows[2]["quality"]["flags"] == ["low-coverage"]
+    # the 8 s clips at 30 fps hold one imitation segment: the child follows 0.3 s behind
+    for row in rows[3:]:
+        assert row["measures"]["imitation_lag"] == pytest.approx(0.3, abs=0.1)
     with out_csv.open(encoding="utf-8") as fh:
         table = list(csv.reader(fh))
     assert len(table) == 1 + len(days)
