@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.skeleton import SkeletonSeries
 from clinic_app.metrics.activity import activity
 from clinic_app.metrics.angles import joint_angles
@@ -62,7 +63,10 @@ def merge_role(series: Sequence[SkeletonSeries], role: str) -> PersonTrack | Non
         return None
     conventions = {s.convention for s in mine}
     if len(conventions) > 1:
-        raise ValueError(f"tracks of the {role} use different conventions: {sorted(conventions)}")
+        raise InvalidInput(
+            f"The {role}'s tracks of this run use different skeletons "
+            f"({', '.join(sorted(conventions))}); process the recording again with one backend."
+        )
     frames, score, owner, rows = [], [], [], []
     for k, s in enumerate(mine):
         v = np.flatnonzero(np.asarray(s.valid, dtype=bool))
