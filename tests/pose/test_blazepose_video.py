@@ -295,7 +295,7 @@ def test_partly_hidden_man_is_still_followed():
     assert found >= 60, f"the man was found in {found} of 80 frames behind the board"
 
 
-def test_second_view_man_found_and_placed_up_to_left_right_labels(reference):
+def test_second_view_man_found_and_placed_up_to_left_right_labels():
     """single_cam02 (4.1 m away): found in every frame; joints right up to whole-body swaps.
 
     The model labels the man left-for-right in about a third of this view's frames (he is
