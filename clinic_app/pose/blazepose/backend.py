@@ -1,22 +1,26 @@
 """Multi-person BlazePose: detect on a schedule, follow each person's region between frames.
 
-Per frame: (1) the detector runs on the full frame when nobody is followed, in the
-`search_frames` after someone followed was lost, or when `detect_interval` frames have passed, and also on overlapping tiles when someone followed was
-lost in the last frame or `tile_interval` frames have passed (tiles cost one detector run
-each, so they come less often); each detection not already covered by a followed region
-starts a new one; (2) the landmark model
-runs on every region; a region whose pose flag falls below `min_pose_score` is dropped (and
-re-detection is requested), the others move to the region their own landmarks 33-34 predict;
-(3) two regions that converged onto one person are merged (the older keeps its id); (4) each
-person's weak-perspective camera is fitted from the 2D and 3D joints.
+Per frame:
+(1) the detector runs on the full frame when nobody is followed, during the `search_frames`
+    after someone followed was lost, or when `detect_interval` frames have passed; and on
+    overlapping tiles as well when someone followed was lost in the last frame or
+    `tile_interval` frames have passed (each tile costs one detector run, so they come less
+    often). Each detection that no followed region already covers starts a new region;
+(2) the landmark model runs on every region; a region whose pose flag falls below
+    `min_pose_score` is dropped (and a search starts), the others move to the region their
+    own landmarks 33-34 predict (mediapipe's tracking loop);
+(3) a younger region whose skeleton lies on an older one's is dropped (one person, two
+    regions; the older keeps its id);
+(4) each person's weak-perspective camera is fitted from the 2D and 3D joints.
 
 The followed regions and the schedule counters are the whole state: get_state() writes them
 as JSON-exact floats, so a run resumed with set_state() continues bit for bit.
 
-Outputs (PersonFrame): keypoints_2d in frame px; confidences = visibility x presence (both
-sigmoid outputs of the landmark model, 0..1); joints_3d = BlazePose world landmarks (metres,
-hip-centred, camera axes); box = the extent of the 33 keypoints; score = pose flag;
-region_id = the followed region's id (stable while it is followed, not a track id).
+Outputs (PersonFrame): keypoints_2d in frame px (OpenCV convention, pixel centres at
+integers); confidences = visibility x presence (both sigmoid outputs of the landmark model,
+0..1); joints_3d = BlazePose world landmarks (metres, hip-centred, camera axes); box = the
+extent of the 33 keypoints; score = pose flag; region_id = the followed region's id (stable
+while it is followed, not a track id); segmentation only with with_segmentation=True.
 """
 
 from __future__ import annotations
