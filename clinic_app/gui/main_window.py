@@ -75,7 +75,8 @@ class MainWindow(QMainWindow):
         self.sessions = SessionsController(self.sessions_view, db)
         self.processing = ProcessingController(self.processing_view, db, options=self.processing_options)
         self.review = ReviewController(self.review_view, db)
-        self.calibration = CalibrationController(self.calibration_view, db, estimator_factory)
+        self.calibration = CalibrationController(self.calibration_view, db,
+                                                 estimator_factory or self._estimator)
 
         self.patients.patients_changed.connect(self.sessions.refresh)
         self.patients.patient_selected.connect(
@@ -98,8 +99,16 @@ class MainWindow(QMainWindow):
         opts: dict[str, Any] = {"placement": s.default_placement}
         if s.max_long_side_px:
             opts["max_long_side"] = s.max_long_side_px
+        if s.model_dir:
+            opts["estimator"] = {"models_dir": s.model_dir}
         opts.update(self.extra_processing_options)
         return opts
+
+    def _estimator(self) -> Any:
+        """The pose estimator for the calibration wizard, from the model folder in Settings."""
+        from clinic_app.pose.factory import create_estimator
+
+        return create_estimator(**({"models_dir": self.settings.model_dir} if self.settings.model_dir else {}))
 
     def refresh_all(self) -> None:
         self.patients.refresh()

@@ -15,7 +15,7 @@ from PySide6.QtCore import QObject, QPointF, QTimer, Signal, Slot
 from PySide6.QtGui import QImage
 from PySide6.QtWidgets import QMenu
 
-from clinic_app.domain.errors import NotFound
+from clinic_app.domain.errors import NotFound, RecordingError
 from clinic_app.domain.sessions import SessionRecording
 from clinic_app.domain.skeleton import SkeletonSeries
 from clinic_app.gui.errors import show_error
@@ -53,6 +53,7 @@ class ReviewController(QObject):
         v.timeline.frame_requested.connect(self.show_frame)
         v.video.skeleton_clicked.connect(self._ask_role)
         v.filtered_box.toggled.connect(lambda _on: self.reload())
+        v.snapshot_button.clicked.connect(lambda: self.save_picture())
 
     # --- loading ----------------------------------------------------------------------------
     def open_recording(self, recording: SessionRecording, run_id: int | None = None) -> None:
@@ -218,6 +219,21 @@ class ReviewController(QObject):
         self._update_coverage()
         self.show_frame(self.current)
         self.role_changed.emit(track_id, role)
+
+    def save_picture(self, path: str | None = None) -> str | None:
+        """The review page as it is now (frame, skeletons, both 3D views) as a PNG file."""
+        if path is None:
+            from PySide6.QtWidgets import QFileDialog
+
+            path, _f = QFileDialog.getSaveFileName(self.view, "Save picture",
+                                                   f"frame_{self.current + 1}.png", "PNG (*.png)")
+            if not path:
+                return None
+        if not self.view.grab().save(path, "PNG"):
+            show_error(self.view, RecordingError(f"The picture could not be written to {path}; "
+                                                 "choose a folder you can write to."))
+            return None
+        return path
 
     def close(self) -> None:
         self.stop()

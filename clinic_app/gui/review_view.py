@@ -38,12 +38,14 @@ class ReviewView(QWidget):
         self.filtered_box = QCheckBox("Smoothed")
         self.filtered_box.setToolTip("Show the temporally smoothed skeletons instead of the raw ones")
 
+        self.snapshot_button = QPushButton("Save picture\u2026")
+        self.snapshot_button.setToolTip("Save the video frame and both 3D views as a PNG picture")
+
         controls = QHBoxLayout()
         for w in (self.prev_button, self.play_button, self.next_button):
             controls.addWidget(w)
         controls.addWidget(self.slider, 1)
         controls.addWidget(self.frame_label)
-        controls.addWidget(self.filtered_box)
 
         left = QWidget()
         lv = QVBoxLayout(left)
@@ -61,6 +63,11 @@ class ReviewView(QWidget):
         rv.addWidget(self.view3d, 1)
         rv.addWidget(QLabel("Seen from above"))
         rv.addWidget(self.top_view, 1)
+        extras = QHBoxLayout()
+        extras.addWidget(self.filtered_box)
+        extras.addStretch(1)
+        extras.addWidget(self.snapshot_button)
+        rv.addLayout(extras)
 
         split = QSplitter()
         split.addWidget(left)

@@ -101,11 +101,11 @@ class TaskHandle(QObject):
 
     def __init__(self, fn: Callable[[TaskContext], Any], name: str = "task", nice: int = 0) -> None:
         super().__init__()
-        self.thread = QThread()
-        self.thread.setObjectName(name)
+        self.qthread = QThread()
+        self.qthread.setObjectName(name)
         self.worker = TaskWorker(fn, nice=nice)
-        self.worker.moveToThread(self.thread)
-        self.thread.started.connect(self.worker.run)
+        self.worker.moveToThread(self.qthread)
+        self.qthread.started.connect(self.worker.run)
         self.worker.progress.connect(self._on_progress)
         self.worker.succeeded.connect(self._on_succeeded)
         self.worker.failed.connect(self._on_failed)
@@ -115,7 +115,7 @@ class TaskHandle(QObject):
 
     def start(self) -> TaskHandle:
         TaskHandle._alive.add(self)
-        self.thread.start()
+        self.qthread.start()
         return self
 
     def cancel(self) -> None:
@@ -126,7 +126,7 @@ class TaskHandle(QObject):
         return self.worker.task
 
     def wait(self, timeout_ms: int = 30_000) -> bool:
-        return self.thread.wait(timeout_ms)
+        return self.qthread.wait(timeout_ms)
 
     def is_running(self) -> bool:
         return not self._finished
@@ -150,8 +150,8 @@ class TaskHandle(QObject):
     @Slot()
     def _on_done(self) -> None:
         self._finished = True
-        self.thread.quit()
-        self.thread.wait(5_000)
+        self.qthread.quit()
+        self.qthread.wait(5_000)
         TaskHandle._alive.discard(self)
         self.done.emit()
 

@@ -120,6 +120,15 @@ def upgrade(data: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
+def _triple(values: Any) -> tuple[int, int, int]:
+    try:
+        a, b, c = (int(v) for v in values)
+    except (TypeError, ValueError):
+        raise InvalidInput("The suit colour in the settings file is not three numbers; "
+                           "pick the suit colour again in Settings.") from None
+    return a, b, c
+
+
 def from_dict(data: dict[str, Any]) -> AppSettings:
     data = upgrade(dict(data))
     known = {f.name for f in dataclasses.fields(AppSettings)}
@@ -127,8 +136,8 @@ def from_dict(data: dict[str, Any]) -> AppSettings:
     suit = kwargs.pop("suit", None)
     if isinstance(suit, dict):
         kwargs["suit"] = SuitColour(
-            hsv_low=tuple(int(v) for v in suit.get("hsv_low", DEFAULT_SUIT_HSV_LOW)),
-            hsv_high=tuple(int(v) for v in suit.get("hsv_high", DEFAULT_SUIT_HSV_HIGH)),
+            hsv_low=_triple(suit.get("hsv_low", DEFAULT_SUIT_HSV_LOW)),
+            hsv_high=_triple(suit.get("hsv_high", DEFAULT_SUIT_HSV_HIGH)),
         )
     if "default_placement" in kwargs:
         try:

@@ -101,6 +101,8 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database,
     qtbot.waitUntil(lambda: window.review_view.video.image_index == 11, timeout=10_000)
     screenshot(window.review_view.view3d, "3d_free")
     screenshot(window.review_view.top_view, "3d_top")
+    picture = review.save_picture(str(tmp_path / "frame.png"))
+    assert picture and (tmp_path / "frame.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
     # click the first skeleton's box centre; the menu's choice stores a manual override
     target = overlays[0]

@@ -195,12 +195,16 @@ def test_window_geometry_is_remembered(qtbot, database):
 
     w = MainWindow(database)
     qtbot.addWidget(w)
-    w.resize(790, 720)  # within the offscreen screen (800 x 800)
+    screen = w.screen().availableGeometry()  # 800 x 800 on the offscreen platform
+    least = w.minimumSizeHint()
+    size = (min(screen.width() - 4, least.width() + 6), min(screen.height() - 60, least.height() + 20))
+    assert size != (w.width(), w.height())
+    w.resize(*size)
     w.show()
     w.close()
     w2 = MainWindow(database)
     qtbot.addWidget(w2)
-    assert (w2.width(), w2.height()) == (790, 720)
+    assert (w2.width(), w2.height()) == size
 
 
 def test_drop_a_video_on_the_recordings_opens_the_preview(window, qtbot, database):
