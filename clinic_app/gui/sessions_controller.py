@@ -31,9 +31,11 @@ class SessionsController(QObject):
     review_requested = Signal(object)  # SessionRecording
     recording_imported = Signal(object)  # SessionRecording
 
-    def __init__(self, view: SessionsView, db: Any) -> None:
+    def __init__(self, view: SessionsView, db: Any, default_camera: Any = None) -> None:
         super().__init__(view)
         self.view, self.db = view, db
+        #: () -> the camera name from Settings, preselected when importing
+        self._default_camera = default_camera or (lambda: "")
         self._sessions: list[TherapySession] = []
         self._recordings: list[SessionRecording] = []
         self.dialog: SessionDialog | ImportPreviewDialog | None = None
@@ -230,6 +232,7 @@ class SessionsController(QObject):
                 d.camera.addItem(cam.name, cam.name)
         except Exception:  # noqa: BLE001 - no cameras yet is fine
             log.debug("cameras not listed", exc_info=True)
+        d.camera.setCurrentText(self._default_camera() or "")
         d.buttons.accepted.connect(lambda: self._accept_import(d, path))
         self.dialog = d
         d.open()

@@ -128,12 +128,15 @@ def test_session_import_with_preview_and_duplicate(window, qtbot, database):
     d.date.setDate(dt.date(2026, 3, 2))
     d.buttons.accepted.emit()
     assert len(s.sessions()) == 1 and s.sessions()[0].activity == "imitation game"
+    window.settings = window.settings.replace(camera_name="Room A camera")
     preview = s.open_import_preview(str(video))
+    assert preview.camera.currentText() == "Room A camera"  # the camera chosen in Settings
     assert "1088\u00d71920" in preview.metadata.text() or "1920\u00d71088" in preview.metadata.text()
     assert preview.thumbnail.pixmap() is not None and not preview.thumbnail.pixmap().isNull()
     assert records.list_recordings(database) == []  # nothing stored before confirming
     preview.buttons.accepted.emit()
     assert len(records.list_recordings(database)) == 1
+    assert records.get_camera(database, "Room A camera").width == 1088
     assert window.sessions_view.recordings.rowCount() == 1
     assert window.sessions_view.recordings.item(0, 4).text() == "not processed"
     # the same file again is recognised
