@@ -76,13 +76,16 @@ def measure(video: Path, max_long_side: int | None, frames: int | None,
             records.add_height(db, "BENCH-C", "2024-01-01", 1.10)
             records.add_height(db, "BENCH-T", "2024-01-01", 1.75)
             session = records.create_session(db, "BENCH-C", "BENCH-T", "2024-06-01")
+            assert session.id is not None
             rec = records.import_recording(db, session.id, video)
+            assert rec.id is not None
             timings: dict[str, float] = {}
             opts = ProcessingOptions(max_long_side=max_long_side, max_frames=frames)
             t0 = time.perf_counter()
             run = process_recording(db, rec.id, options=opts, chunk_frames=chunk_frames,
                                     timings=timings)
             wall = time.perf_counter() - t0
+            assert run.id is not None
             tracks = SkeletonRepository(db).tracks(run.id)
         finally:
             db.dispose()

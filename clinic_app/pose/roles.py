@@ -40,6 +40,13 @@ _STATE_VERSION = 2
 _MAX_GEOMETRY_SAMPLES = 3000  # per track: enough for medians, a bounded resume state
 
 
+
+def _tid(person: PersonFrame) -> int:
+    """The track id the tracker gave this person."""
+    if person.track_id is None:
+        raise ValueError("a person reached role or chunk handling without a track id")
+    return int(person.track_id)
+
 @dataclass(frozen=True)
 class RoleParams:
     """The suit's colour range (OpenCV HSV) and how much evidence each cue needs."""
@@ -140,13 +147,13 @@ class RoleAssigner:
         tracked = [dataclasses.replace(p) for p in people if p.track_id is not None]
         if len(tracked) < 2:
             return
-        row: dict[int, list[float]] = {int(p.track_id): [float(frame_index)] for p in tracked}
+        row: dict[int, list[float]] = {_tid(p): [float(frame_index)] for p in tracked}
         for h in (hc, ht):
             joints = place_joints(self.placer, tracked, [h] * len(tracked), image_size)
             feet = foot_points(joints, self.convention)
             statures = estimate_stature_m(joints, self.convention)
             for p, foot, st in zip(tracked, feet, statures, strict=True):
-                row[int(p.track_id)] += [float(v) for v in foot] + [float(st)]
+                row[_tid(p)] += [float(v) for v in foot] + [float(st)]
         for tid, values in row.items():
             samples = self.placed.setdefault(tid, [])
             if len(samples) < _MAX_GEOMETRY_SAMPLES and all(map(math.isfinite, values)):

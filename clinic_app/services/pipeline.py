@@ -31,6 +31,13 @@ if TYPE_CHECKING:
 MAX_CUT_DELAY_FRAMES = 120
 
 
+
+def _tid(person: PersonFrame) -> int:
+    """The track id the tracker gave this person."""
+    if person.track_id is None:
+        raise ValueError("a person reached role or chunk handling without a track id")
+    return int(person.track_id)
+
 @dataclass
 class RunContext:
     """What a run needs from the database, read once at the start."""
@@ -68,6 +75,8 @@ class Pipeline:
         from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
 
         self.db, self.run, self.ctx, self.opts = db, run, ctx, opts
+        assert run.id is not None
+        self.run_id: int = run.id
         self.runs, self.skeletons = RunRepository(db), SkeletonRepository(db)
         self.estimator, self.task, self.timings = estimator, task, timings
         self.chunk_frames = chunk_frames
@@ -143,7 +152,7 @@ class Pipeline:
             people = self.tracker.update(index, people, frame)
             self.roles.observe(people, frame)
             for p in people:
-                self.last_seen[int(p.track_id)] = index
+                self.last_seen[_tid(p)] = index
             originals = [_to_original(p, source.scale) for p in people]
             self.roles.observe_geometry(index, originals, full_size)
             self._add("tracking", time.perf_counter() - t2)
@@ -174,11 +183,11 @@ class Pipeline:
         for index, people in self.buffer:
             if not people:
                 continue
-            heights = [self.ctx.heights.get(decided.get(p.track_id, ("unknown", ""))[0])
+            heights = [self.ctx.heights.get(decided.get(_tid(p), ("unknown", ""))[0])
                        for p in people]
             joints = place_joints(self.ctx.placer, people, heights, size)
             for p, j in zip(people, joints, strict=True):
-                d = per_track.setdefault(int(p.track_id), {k: [] for k in
+                d = per_track.setdefault(_tid(p), {k: [] for k in
                                          ("frames", "joints", "kp", "conf", "boxes")})
                 d["frames"].append(index)
                 d["joints"].append(j)
@@ -206,10 +215,10 @@ class Pipeline:
         self._add("placement", time.perf_counter() - t0)
         t1 = time.perf_counter()
         self.stored_tracks |= set(per_track)
-        self.skeletons.commit_chunk(self.run.id, start, stop, chunks, self.state(stop))
+        self.skeletons.commit_chunk(self.run_id, start, stop, chunks, self.state(stop))
         earlier = {t: decided[t] for t in self.stored_tracks - set(per_track) if t in decided}
         if earlier:  # roles learnt since those tracks were last stored
-            self.skeletons.update_track_roles(self.run.id, earlier)
+            self.skeletons.update_track_roles(self.run_id, earlier)
         self.run = dataclasses.replace(self.run, frames_done=stop)
         self.buffer = []
         self._add("database", time.perf_counter() - t1)

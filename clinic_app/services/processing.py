@@ -57,6 +57,11 @@ def _versions(estimator: Any) -> dict[str, str]:
     return out
 
 
+def _triple(values: Any) -> tuple[int, int, int]:
+    a, b, c = (int(v) for v in values)
+    return a, b, c
+
+
 @dataclass
 class ProcessingOptions:
     """Everything that changes a run's result (it all goes into the run's parameters)."""
@@ -84,8 +89,8 @@ class ProcessingOptions:
         base: dict[str, Any] = {
             "placement": st.default_placement,
             "max_long_side": st.max_long_side_px or None,
-            "roles": RoleParams(suit_hsv_low=tuple(st.suit.hsv_low),
-                                suit_hsv_high=tuple(st.suit.hsv_high)),
+            "roles": RoleParams(suit_hsv_low=_triple(st.suit.hsv_low),
+                                suit_hsv_high=_triple(st.suit.hsv_high)),
         }
         return cls(**(base | changes))
 
@@ -201,17 +206,19 @@ def process_recording(
             finished = _finished_run(runs, recording, opts, params)
             if finished is not None:
                 return finished
-        run = runs.find_resumable_run(recording.id, opts.backend, opts.placement, params)
+        rec_id = _stored_id(recording.id)
+        run = runs.find_resumable_run(rec_id, opts.backend, opts.placement, params)
         if run is None:
-            run = runs.create_run(recording.id, opts.backend, str(estimator.version),
+            run = runs.create_run(rec_id, opts.backend, str(estimator.version),
                                   opts.placement, params)
-        ctx.manual = _manual_roles(db, run.id)
-        run = runs.set_status(run.id, RunStatus.RUNNING)
+        run_id = _stored_id(run.id)
+        ctx.manual = _manual_roles(db, run_id)
+        run = runs.set_status(run_id, RunStatus.RUNNING)
         pipeline = Pipeline(db, run, ctx, opts, estimator, task, timings, chunk_frames)
         t0 = time.perf_counter()
         try:
             if run.frames_done > 0:
-                state = runs.get_resume_state(run.id)
+                state = runs.get_resume_state(run_id)
                 if state is None:
                     raise InvalidInput(f"Run {run.id} has frames but no saved state; "
                                        "start a new run of this recording.")
@@ -221,26 +228,33 @@ def process_recording(
                 _check_same_file(recording, source)
                 processed = pipeline.run_frames(source)
         except Cancelled:
-            runs.set_status(run.id, RunStatus.CANCELLED)
+            runs.set_status(run_id, RunStatus.CANCELLED)
             raise
         except ClinicError as exc:
-            runs.set_status(run.id, RunStatus.FAILED, error=exc.user_message)
+            runs.set_status(run_id, RunStatus.FAILED, error=exc.user_message)
             raise
         except Exception as exc:
-            runs.set_status(run.id, RunStatus.FAILED,
+            runs.set_status(run_id, RunStatus.FAILED,
                             error="Processing stopped on an unexpected error; see the log.")
-            log.exception("processing run %s failed", run.id)
+            log.exception("processing run %s failed", run_id)
             raise ClinicError("Processing stopped on an unexpected error; what was saved is "
                               "kept. Run again with --verbose for details.",
                               details=repr(exc)) from exc
         elapsed = time.perf_counter() - t0
         fps = processed / elapsed if elapsed > 0 and processed else None
-        run = runs.set_status(run.id, RunStatus.DONE, fps_measured=fps)
+        run = runs.set_status(run_id, RunStatus.DONE, fps_measured=fps)
         if task is not None:
             task.progress(1.0, f"Done: {run.frames_done} frames")
         return run
     finally:
         estimator.close()
+
+
+def _stored_id(value: int | None) -> int:
+    """The id of something read from the database (never None there)."""
+    if value is None:
+        raise InvalidInput("This record has not been saved yet.")
+    return int(value)
 
 
 def _finished_run(runs: Any, recording: Any, opts: ProcessingOptions,
@@ -305,19 +319,21 @@ def process_session(
     if not recs:
         raise InvalidInput(f"Session {session_id} has no recordings; import one first.")
     for k, rec in enumerate(recs):
+        rec_id = _stored_id(rec.id)
         sub = None
         if task is not None:
-            sub = TaskContext(
-                on_progress=lambda f, m, k=k: task.progress(
-                    (k + f) / len(recs), f"Recording {k + 1} of {len(recs)}: {m}"),
-                _cancel=task._cancel,  # one cancel flag for the whole session
-            )
+
+            def forward(f: float, m: str, k: int = k, parent: TaskContext = task) -> None:
+                parent.progress((k + f) / len(recs), f"Recording {k + 1} of {len(recs)}: {m}")
+
+            sub = TaskContext(on_progress=forward,
+                              _cancel=task._cancel)  # one cancel flag for the whole session
         try:
-            out.append(process_recording(db, rec.id, task=sub, **kwargs))
+            out.append(process_recording(db, rec_id, task=sub, **kwargs))
         except RecordingError as exc:
             if on_failure is not None:
-                on_failure(rec.id, exc)
-            failed = [r for r in RunRepository(db).runs_for_recording(rec.id)
+                on_failure(rec_id, exc)
+            failed = [r for r in RunRepository(db).runs_for_recording(rec_id)
                       if r.status is RunStatus.FAILED]
             if failed:
                 out.append(failed[-1])
