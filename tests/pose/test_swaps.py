@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from clinic_app.domain.skeleton import PersonFrame
 from clinic_app.pose.swaps import SwapRepair, orientation
@@ -87,3 +88,68 @@ def test_chain_votes_carry_across_batches_through_json() -> None:
     assert repair.repaired == 9
     for p, t in zip(est, truth, strict=True):
         np.testing.assert_array_equal(p.keypoints_2d, t.keypoints_2d)
+
+
+# -- real video: single_cam02.mp4, whose man comes out swapped in about a quarter of frames --
+
+def _reference_2d(cam: str, scale: float) -> tuple[np.ndarray, dict[str, int]]:
+    """The man's reference keypoints (100, 21, 2) projected through `cam` (pixels x scale)."""
+    import tomllib
+
+    import cv2
+
+    from tests.conftest import shared_file
+
+    cal = tomllib.loads(shared_file("pose2sim/calibration.toml").read_text())[cam]
+    lines = shared_file("pose2sim/single_triangulated.trc").read_text().splitlines()
+    names = [n for n in lines[3].split("\t")[2:] if n]
+    rows = [[float(x) for x in line.split("\t")[2:2 + 3 * len(names)]]
+            for line in lines[5:] if line.strip()]
+    trc = np.asarray(rows).reshape(len(rows), len(names), 3)
+    world = np.stack([trc[..., 2], trc[..., 0], trc[..., 1]], -1)  # MANIFEST.md's axes
+    pts, _ = cv2.projectPoints(world.reshape(-1, 3), np.array(cal["rotation"]),
+                               np.array(cal["translation"]), np.array(cal["matrix"]),
+                               np.array(cal["distortions"]))
+    return pts.reshape(len(rows), len(names), 2) * scale, {n: i for i, n in enumerate(names)}
+
+
+def _left_right_wrong(person: PersonFrame, ref: np.ndarray, idx: dict[str, int]) -> bool:
+    """Whether most of shoulders, hips, knees, ankles sit nearer their partner's reference."""
+    pairs = [("Shoulder", 11, 12), ("Hip", 23, 24), ("Knee", 25, 26), ("Ankle", 27, 28)]
+    kp = person.keypoints_2d
+    wrong = 0
+    for name, jl, jr in pairs:
+        rl, rr = ref[idx["L" + name]], ref[idx["R" + name]]
+        same = np.linalg.norm(kp[jl] - rl) + np.linalg.norm(kp[jr] - rr)
+        crossed = np.linalg.norm(kp[jl] - rr) + np.linalg.norm(kp[jr] - rl)
+        wrong += crossed < same
+    return wrong > len(pairs) / 2
+
+
+@pytest.mark.slow
+def test_swaps_in_a_real_clip_are_undone_against_the_reference() -> None:
+    from clinic_app.pose.factory import create_estimator
+    from clinic_app.pose.tracking import Tracker
+    from clinic_app.pose.video import FrameSource
+    from tests.conftest import shared_file
+
+    video = shared_file("pose2sim/single_cam02.mp4")
+    estimator = create_estimator("blazepose")
+    frames, men = [], []
+    try:
+        with FrameSource(video, max_long_side=640) as source:
+            ref, idx = _reference_2d("cam_02", source.scale)
+            tracker = Tracker(fps=source.info.fps)
+            for index, frame in source:
+                people = tracker.update(index, estimator.estimate(frame, index), frame)
+                hips = (ref[index, idx["LHip"]] + ref[index, idx["RHip"]]) / 2
+                man = min(people, key=lambda p: np.linalg.norm(p.keypoints_2d[23:25].mean(0) - hips))
+                men.append(man)
+                frames.append((index, people))
+    finally:
+        estimator.close()
+    raw_wrong = sum(_left_right_wrong(m, ref[k], idx) for k, m in enumerate(men))
+    SwapRepair().repair(frames)
+    fixed_wrong = sum(_left_right_wrong(m, ref[k], idx) for k, m in enumerate(men))
+    assert raw_wrong >= 15, f"the clip no longer shows the swaps this test is about ({raw_wrong})"
+    assert fixed_wrong <= 3, f"{fixed_wrong} of 100 frames still swapped (raw: {raw_wrong})"
