@@ -13,7 +13,9 @@ Both are dimensionless and both read "closer to zero is smoother" (they are nega
   duration.
 
 Over a session the wrist's path is cut into movements (speed above ONSET_SPEED_M_S for at least
-MIN_MOVEMENT_S, brief dips merged; gaps up to signals.MAX_FILL_S bridged), each movement is scored, and the session's value is the
+MIN_MOVEMENT_S, brief dips merged; gaps up to signals.MAX_FILL_S bridged), each widened to the
+speed minima around it (movement_bounds) and cut at its deep speed minima (split_at_minima:
+waving is a series of movements, a tremor's dips are not deep enough to cut), each movement is scored, and the session's value is the
 median over movements.
 """
 
@@ -34,6 +36,7 @@ from clinic_app.metrics.signals import (
 ONSET_SPEED_M_S = 0.15
 MIN_MOVEMENT_S = 0.4
 MERGE_GAP_S = 0.25
+SPLIT_FRACTION = 0.2
 
 
 def sparc(speed: np.ndarray, fs: float, padlevel: int = 4, fc: float = 10.0,
@@ -84,6 +87,51 @@ class Smoothness:
     movements: int
 
 
+def movement_bounds(speed: np.ndarray, cores: list[slice]) -> list[slice]:
+    """Each movement's core (speed above the onset) widened to the speed minima around it.
+
+    Cutting a movement where its speed crosses a fixed threshold truncates the bell of its
+    speed profile, and the truncation alone lowers SPARC and LDLJ; movements are scored from
+    the speed minimum before to the speed minimum after (rest to rest for a discrete reach,
+    turning point to turning point for a continuous gesture), never overlapping a neighbour.
+    """
+    out: list[slice] = []
+    floor = 0
+    for k, core in enumerate(cores):
+        start = core.start
+        while start > floor and speed[start - 1] < speed[start]:
+            start -= 1
+        ceiling = cores[k + 1].start if k + 1 < len(cores) else speed.size
+        stop = core.stop
+        while stop < ceiling and speed[stop] < speed[stop - 1]:
+            stop += 1
+        out.append(slice(start, stop))
+        floor = stop
+    return out
+
+
+def split_at_minima(speed: np.ndarray, bound: slice, min_len: int) -> list[slice]:
+    """A stretch of continuous movement cut at its deep speed minima (turning points).
+
+    A minimum deeper than SPLIT_FRACTION of the stretch's peak speed ends one movement and
+    starts the next (waving back and forth is a series of movements); the shallow dips of a
+    tremor are not deep enough, so tremor stays inside its movement and lowers its score.
+    Pieces shorter than min_len samples join their neighbour.
+    """
+    v = speed[bound]
+    if v.size < 3:
+        return [bound]
+    interior = np.flatnonzero((v[1:-1] <= v[:-2]) & (v[1:-1] < v[2:])) + 1
+    cuts = [int(k) for k in interior if v[k] < SPLIT_FRACTION * float(v.max())]
+    edges = [0]
+    for k in cuts:
+        if k - edges[-1] >= min_len and v.size - k >= min_len:
+            edges.append(k)
+    edges.append(v.size)
+    return [slice(bound.start + a, bound.start + b) for a, b in zip(edges[:-1], edges[1:],
+                                                                      strict=True)]
+
+
 def path_smoothness(positions: np.ndarray, frames: np.ndarray, valid: np.ndarray, fs: float
                     ) -> Smoothness:
     """Smoothness of one point's path (n, 3) metres over a session, movement by movement."""
@@ -95,7 +143,9 @@ def path_smoothness(positions: np.ndarray, frames: np.ndarray, valid: np.ndarray
     for run in contiguous_runs(dense_frames, finite, min_length=min_len):
         vel = velocity(lowpass(dense[run], fs), fs)
         speed = np.linalg.norm(vel, axis=1)
-        for seg in true_segments(speed > ONSET_SPEED_M_S, int(round(MERGE_GAP_S * fs)), min_len):
+        cores = true_segments(speed > ONSET_SPEED_M_S, int(round(MERGE_GAP_S * fs)), min_len)
+        for seg in (part for bound in movement_bounds(speed, cores)
+                    for part in split_at_minima(speed, bound, min_len)):
             sparcs.append(sparc(speed[seg], fs))
             ldljs.append(log_dimensionless_jerk(vel[seg], fs))
     if not sparcs:

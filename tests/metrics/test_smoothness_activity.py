@@ -127,3 +127,20 @@ def test_densify_bridges_short_gaps_only() -> None:
     assert dense[2, 0] == pytest.approx(2.0)  # one frame bridged
     assert np.all(np.isnan(dense[4:20, 0]))  # 16 frames (0.53 s) are not
     assert observed.sum() == 5 and not observed[2]
+
+
+def test_continuous_waving_is_scored_half_cycle_by_half_cycle() -> None:
+    n = 300  # 10 s of waving at 0.5 Hz: ten strokes from turning point to turning point
+    t = np.arange(n) / FS
+    path = np.zeros((n, 3))
+    path[:, 0] = 0.25 * np.cos(2 * np.pi * 0.5 * t)
+    path[:, 2] = 2.0
+    frames, valid = np.arange(n), np.ones(n, bool)
+    smooth = path_smoothness(path, frames, valid, FS)
+    assert 8 <= smooth.movements <= 11
+    assert smooth.sparc > -1.8 and smooth.ldlj > -4.5  # half-sine strokes: LDLJ -ln(pi^4 / 2)
+    shaky = path.copy()
+    shaky[:, 0] += 0.006 * np.sin(2 * np.pi * 5.0 * t)  # a 5 Hz tremor along the stroke
+    tremor = path_smoothness(shaky, frames, valid, FS)
+    assert tremor.movements <= smooth.movements + 1  # its dips do not cut the strokes
+    assert tremor.sparc < smooth.sparc - 0.3 and tremor.ldlj < smooth.ldlj - 1.0
