@@ -27,7 +27,17 @@ def processed(tmp_path_factory: pytest.TempPathFactory):
     records.add_height(db, "T001", "2024-01-10", 1.75)
     session_id = records.create_session(db, "C001", "T001", "2024-06-01").id
     rec = records.import_recording(db, session_id, video)
-    process_recording(db, rec.id, options=ProcessingOptions(max_long_side=640), chunk_frames=20)
+    run = process_recording(db, rec.id, options=ProcessingOptions(max_long_side=640),
+                            chunk_frames=20)
+    # Roles as a therapist sets them when reviewing the run (this test is about the measures,
+    # not about role assignment): the two longest tracks are the child and the therapist.
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    skeletons = SkeletonRepository(db)
+    tracks = sorted(skeletons.tracks(run.id), key=lambda t: (-t.frames_valid, t.track_id))
+    assert len(tracks) >= 2, "the clip shows two people"
+    skeletons.set_manual_role(run.id, tracks[0].track_id, "child")
+    skeletons.set_manual_role(run.id, tracks[1].track_id, "therapist")
     results = session_measures(db, session_id)
     db.dispose()
     return results
