@@ -206,10 +206,13 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802
         """Stop processing cleanly: what is finished is committed, the run resumes next time."""
+        from clinic_app.gui.worker import stop_all_tasks
+
         self.save_geometry()
         self.review.close()
-        self.calibration.close()
         if self.processing.queue.is_busy():
             self.processing.queue.cancel_all()
             self.processing.queue.wait(60_000)
+        stop_all_tasks()
+        self.calibration.close()
         event.accept()

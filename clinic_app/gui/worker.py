@@ -16,7 +16,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from PySide6.QtCore import QObject, QThread, Signal, Slot
+from PySide6.QtCore import QObject, Qt, QThread, Signal, Slot
 
 from clinic_app.domain.errors import Cancelled
 from clinic_app.domain.task import TaskContext
@@ -106,6 +106,9 @@ class TaskHandle(QObject):
         self.worker = TaskWorker(fn, nice=nice)
         self.worker.moveToThread(self.qthread)
         self.qthread.started.connect(self.worker.run)
+        # quit from the worker's own thread: a main thread blocked in wait() (closing the
+        # application) could not run a queued quit, and would wait for ever
+        self.worker.done.connect(self.qthread.quit, Qt.ConnectionType.DirectConnection)
         self.worker.progress.connect(self._on_progress)
         self.worker.succeeded.connect(self._on_succeeded)
         self.worker.failed.connect(self._on_failed)
@@ -154,6 +157,15 @@ class TaskHandle(QObject):
         self.qthread.wait(5_000)
         TaskHandle._alive.discard(self)
         self.done.emit()
+
+
+def stop_all_tasks(timeout_ms: int = 60_000) -> bool:
+    """Cancel every running task and wait for its thread (the application is closing):
+    a QThread destroyed while running would abort the process."""
+    handles = list(TaskHandle._alive)
+    for h in handles:
+        h.cancel()
+    return all(h.wait(timeout_ms) for h in handles)
 
 
 def run_task(

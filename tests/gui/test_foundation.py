@@ -207,3 +207,20 @@ def test_3d_views_draw_both_people_and_turn(qtbot):
     # something orange (the child) was drawn
     orange = [img.pixelColor(x, y) for x in range(0, 400, 2) for y in range(0, 300, 2)]
     assert any(c.red() > 200 and 100 < c.green() < 150 and c.blue() < 60 for c in orange)
+
+
+def test_closing_stops_running_tasks(qtbot):
+    from clinic_app.gui.worker import TaskHandle, stop_all_tasks
+
+    started = threading.Event()
+
+    def loop(task):
+        started.set()
+        while True:
+            task.check_cancelled()
+            time.sleep(0.01)
+
+    h = TaskHandle(loop).start()
+    assert started.wait(5)
+    assert stop_all_tasks(5000)
+    assert h.qthread.isFinished()
