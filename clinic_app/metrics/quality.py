@@ -29,6 +29,7 @@ from clinic_app.metrics.joints import BONE_STATURE_RATIO, JointIndex
 MIN_CHILD_COVERAGE = 0.5
 MIN_MEDIAN_CONFIDENCE = 0.5
 BONE_RATIO_BOUNDS = (0.7, 1.4)
+MAX_BONE_FRAMES = 5000
 
 LOW_COVERAGE = "low-coverage"
 LOW_CONFIDENCE = "low-confidence"
@@ -52,8 +53,15 @@ class Quality:
 
 def median_bone_lengths(joints: np.ndarray, valid: np.ndarray, idx: JointIndex
                         ) -> dict[str, float]:
-    """Median length (m) of each bone of BONE_STATURE_RATIO over valid frames, sides pooled."""
-    j = np.asarray(joints, dtype=np.float64)[np.asarray(valid, dtype=bool)]
+    """Median length (m) of each bone of BONE_STATURE_RATIO over valid frames, sides pooled.
+
+    At most MAX_BONE_FRAMES frames, evenly spread, enter the median (an hour is 108,000): the
+    median of a few thousand frames is as good and an hour's check stays fast.
+    """
+    j = np.asarray(joints)[np.asarray(valid, dtype=bool)]
+    if j.shape[0] > MAX_BONE_FRAMES:
+        j = j[np.linspace(0, j.shape[0] - 1, MAX_BONE_FRAMES).astype(np.int64)]
+    j = j.astype(np.float64)
     out: dict[str, float] = {}
     for bone, (left, right, _) in BONE_STATURE_RATIO.items():
         lengths = [np.linalg.norm(j[:, idx[a]] - j[:, idx[b]], axis=1) for a, b in (left, right)]
