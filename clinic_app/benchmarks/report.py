@@ -80,6 +80,7 @@ def _populate(db, sessions: int, minutes: float, fps: float) -> None:
 def run(args: argparse.Namespace) -> int:
     from clinic_app.persistence.database import open_database
     from clinic_app.reports.pdf import write_report_pdf
+    from clinic_app.services.measures import clear_cache
     from clinic_app.services.reports import build_report_data
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -89,11 +90,15 @@ def run(args: argparse.Namespace) -> int:
         setup = time.perf_counter() - t0
         out = args.output or Path(tmp) / "report.pdf"
         write_report_pdf  # noqa: B018 - imported before timing, as the GUI has it loaded
+        clear_cache()
         t0, c0 = time.perf_counter(), time.process_time()
         data = build_report_data(db, "C001", lang=args.lang)
         t1, c1 = time.perf_counter(), time.process_time()
         write_report_pdf(data, out)
         t2, c2 = time.perf_counter(), time.process_time()
+        t3 = time.perf_counter()
+        write_report_pdf(build_report_data(db, "C001", lang=args.lang), out)
+        t4 = time.perf_counter()
         from pypdf import PdfReader
 
         pages = len(PdfReader(str(out)).pages)
@@ -107,4 +112,6 @@ def run(args: argparse.Namespace) -> int:
           f"{pages} pages, {size_kb:.0f} KB")
     print(f"total: {t2 - t0:.2f} s wall, {c2 - c0:.2f} s CPU "
           f"(target < {TARGET_S:g} s for 20 sessions)")
+    print(f"the same report again in this process (measures kept in memory): "
+          f"{t4 - t3:.2f} s wall")
     return 0

@@ -3,7 +3,8 @@
 Measures are computed from the stored skeleton series of each recording's latest finished
 processing run (raw series; the measures filter for themselves), with the child's height on the
 session date for the bone-length check. Nothing is stored: the series are the record, and the
-measures are a view of them that follows any later role correction.
+measures are a view of them that follows any later role correction. Within one process they are
+kept in memory by everything they depend on, so a report made again costs only its drawing.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.patients import Patient
 from clinic_app.domain.processing import ProcessingRun
 from clinic_app.domain.sessions import SessionRecording, TherapySession
+from clinic_app.domain.skeleton import TrackInfo
 from clinic_app.domain.task import TaskContext
 from clinic_app.metrics.catalogue import PERSON_MEASURES, SESSION_MEASURES, measure_def
 from clinic_app.metrics.session_measures import (
@@ -55,6 +57,35 @@ def _therapist_codes(db: Database) -> dict[int, str]:
                                                         include_archived=True) if p.id}
 
 
+#: Measures already computed in this process, by everything they depend on (see _cache_key);
+#: a report made again from the GUI, or after changing only its notes, reuses them.
+_CACHE: dict[tuple, SessionMeasures] = {}
+CACHE_SIZE = 256
+
+
+def _cache_key(db: Database, run: ProcessingRun, tracks: Sequence[TrackInfo], total_frames: int,
+               child_height_m: float | None, person_roles: Sequence[str]) -> tuple:
+    """What a run's measures depend on: the stored run (its id, and when and how far it
+    finished, in case an id is reused after a deletion), each track's role (a correction in
+    review changes the measures), the recording's length, the child's height and whose
+    measures were asked for."""
+    track_key = tuple((t.track_id, t.role, t.manual_role, t.frames_valid, t.convention)
+                      for t in tracks)
+    return (db.url, run.id, run.finished_at, run.frames_done, track_key, int(total_frames),
+            child_height_m, tuple(person_roles))
+
+
+def _remember(key: tuple, measures: SessionMeasures) -> None:
+    if len(_CACHE) >= CACHE_SIZE:
+        _CACHE.pop(next(iter(_CACHE)))  # the oldest entry
+    _CACHE[key] = measures
+
+
+def clear_cache() -> None:
+    """Forget measures computed so far (benchmarks time the cold computation)."""
+    _CACHE.clear()
+
+
 def _measure_recordings(db: Database, child: Patient, sessions: Iterable[TherapySession],
                         therapists: dict[int, str], task: TaskContext | None = None,
                         person_roles: Sequence[str] = ROLES) -> list[RecordingMeasures]:
@@ -76,10 +107,15 @@ def _measure_recordings(db: Database, child: Patient, sessions: Iterable[Therapy
             run = runs.latest_done_run(recording.id)
             if run is None or run.id is None:
                 continue
-            series = skeletons.load_run_series(run.id)
-            measures = compute_session_measures(
-                series, total_frames=recording.frame_count,
-                child_height_m=height.height_m if height else None, person_roles=person_roles)
+            child_height = height.height_m if height else None
+            key = _cache_key(db, run, skeletons.tracks(run.id), recording.frame_count,
+                             child_height, person_roles)
+            measures = _CACHE.get(key)
+            if measures is None:
+                measures = compute_session_measures(
+                    skeletons.load_run_series(run.id), total_frames=recording.frame_count,
+                    child_height_m=child_height, person_roles=person_roles)
+                _remember(key, measures)
             out.append(RecordingMeasures(
                 session=session, child_code=child.code,
                 therapist_code=therapists.get(session.therapist_id or -1),

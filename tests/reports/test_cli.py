@@ -84,3 +84,19 @@ def test_report_of_empty_history_is_one_sentence_and_exit_2(database, tmp_path: 
     assert main([*_db_arg(database), "metrics", "--child", CHILD]) == 0
     assert "No processed recording for C017 yet" in capsys.readouterr().out
     assert main([*_db_arg(database), "metrics", "--child", "NOPE"]) == 2
+
+
+def test_kept_measures_follow_a_role_correction(history) -> None:
+    from clinic_app.persistence.repositories import SkeletonRepository
+    from clinic_app.services.measures import clear_cache
+
+    db, _ = history
+    clear_cache()
+    first = child_measures(db, CHILD)[0]
+    again = child_measures(db, CHILD)[0]
+    assert again.measures is first.measures  # reused, not recomputed
+    # the reviewer says track 1 (the child) is unknown: the first session has no child now
+    SkeletonRepository(db).set_manual_role(first.run.id, 1, "unknown")
+    corrected = child_measures(db, CHILD)[0]
+    assert corrected.measures.values["coverage_child"] == 0.0
+    assert "no-child" in corrected.measures.quality.flags
