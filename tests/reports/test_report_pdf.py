@@ -66,7 +66,7 @@ def test_report_holds_the_code_and_the_numbers_in_the_database(history, tmp_path
         v = r.measures.values
         assert fmt("en", v["child.left_shoulder_abduction_peak"], "deg") in text
         assert fmt("en", v["coverage_child"], "%") in text
-        assert str(r.recording.id) in text
+        assert f"Session {r.day.isoformat()} (recording {r.recording.id})" in text
     assert "low coverage" in text  # the poor third session is named, not dropped
     assert "blazepose 0.10.14" in text and "164.47" in text  # backend, focal model
     assert "Page 1 of" in text and f"Page {len(pages)} of {len(pages)}" in text
