@@ -89,6 +89,8 @@ def test_portuguese_letter_report(history, tmp_path: Path) -> None:
     text, pages = _text(out)
     assert "Relatório de evolução motora" in text and "Página 1 de" in text
     assert "Abdução do ombro" in text and "cobertura baixa" in text
+    peak = child_measures(db, CHILD)[-1].measures.values["child.left_shoulder_abduction_peak"]
+    assert fmt("pt", peak, "deg") in text and "," in fmt("pt", peak, "deg")  # decimal comma
     width, height = (float(x) for x in pages[0].mediabox[2:])
     assert (round(width), round(height)) == (612, 792)  # US Letter
     _render_every_page(out, tmp_path, len(pages))
