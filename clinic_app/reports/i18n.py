@@ -111,6 +111,10 @@ _TEXT: dict[str, dict[str, str]] = {
     "coverage_both": {"en": "Both %", "pt": "Ambos %"},
     "flags": {"en": "Quality flags", "pt": "Alertas de qualidade"},
     "date": {"en": "Date", "pt": "Data"},
+    "unprocessed": {"en": "Sessions in the period without a processed recording (not in this "
+                          "report): {days}.",
+                    "pt": "Sessões do período sem gravação processada (não incluídas neste "
+                          "relatório): {days}."},
     "notes": {"en": "Notes", "pt": "Notas"},
     "no_notes": {"en": "(no notes)", "pt": "(sem notas)"},
     "flag.low-coverage": {"en": "low coverage", "pt": "cobertura baixa"},

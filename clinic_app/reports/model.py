@@ -70,6 +70,7 @@ class ReportData:
     generated_on: dt.date = field(default_factory=dt.date.today)
     lang: str = "en"
     paper: str = "a4"
+    unprocessed_days: tuple[dt.date, ...] = ()  # sessions in the period with nothing processed
 
     @property
     def first_day(self) -> dt.date:

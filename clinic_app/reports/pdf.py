@@ -311,9 +311,13 @@ def _methods(data: ReportData, st, width: float) -> list:
                       st["cell"]),
         ])
     w = width
-    return [Paragraph(_esc(t("methods")), st["h1"]), Paragraph(_esc(t("methods_text")), st["small"]),
-            _table(rows, [0.11 * w, 0.04 * w, 0.12 * w, 0.1 * w, 0.19 * w, 0.08 * w, 0.1 * w,
-                          0.07 * w, 0.06 * w, 0.13 * w], font_size=6.8)]
+    out = [Paragraph(_esc(t("methods")), st["h1"]), Paragraph(_esc(t("methods_text")), st["small"]),
+           _table(rows, [0.11 * w, 0.04 * w, 0.12 * w, 0.1 * w, 0.19 * w, 0.08 * w, 0.1 * w,
+                         0.07 * w, 0.06 * w, 0.13 * w], font_size=6.8)]
+    if data.unprocessed_days:
+        days = ", ".join(fmt_date(d) for d in data.unprocessed_days)
+        out.append(Paragraph(_esc(t("unprocessed", days=days)), st["small"]))
+    return out
 
 
 def write_report_pdf(data: ReportData, path: str | os.PathLike[str]) -> Path:

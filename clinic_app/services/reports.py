@@ -131,6 +131,11 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
             "(clinic-app recordings import, then clinic-app process)."
         )
     sessions = tuple(report_session(r) for r in results)
+    measured = {r.session.id for r in results}
+    unprocessed = tuple(sorted(
+        s.session_date for s in records.list_sessions(db, child.code)
+        if s.id not in measured and (date_from is None or s.session_date >= date_from)
+        and (date_to is None or s.session_date <= date_to)))
     progress = {}
     for key in REPORT_KEYS:
         points = [ProgressPoint(s.session_id, s.day, float(s.values.get(key, math.nan)),
@@ -143,7 +148,8 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
         child_code=child.code, therapist_codes=therapists,
         age_range_years=(min(ages), max(ages)) if ages else None, sessions=sessions,
         progress=progress, snapshots=_pick_snapshots(db, results[-1]) if snapshots else (),
-        notes=notes, generated_on=today or dt.date.today(), lang=lang, paper=paper)
+        notes=notes, generated_on=today or dt.date.today(), lang=lang, paper=paper,
+        unprocessed_days=unprocessed)
 
 
 def export_report(db: Database, child_code: str, out_path: str | os.PathLike[str], *,

@@ -98,11 +98,14 @@ def test_portuguese_letter_report(history, tmp_path: Path) -> None:
 
 def test_period_selects_sessions(history, tmp_path: Path) -> None:
     db, days = history
+    # a session in the period whose recording is not processed yet is named, not hidden
+    records.create_session(db, CHILD, THERAPIST, "2026-05-20")
     out = tmp_path / "period.pdf"
     export_report(db, CHILD, out, date_from=days[1], date_to=days[3])
     text, _ = _text(out)
     assert days[1].isoformat() in text and days[3].isoformat() in text
     assert days[0].isoformat() not in text and days[4].isoformat() not in text
+    assert "without a processed recording (not in this report): 2026-05-20." in text
     with pytest.raises(ReportError, match="between 2027-03-02 and today"):
         export_report(db, CHILD, tmp_path / "none.pdf", date_from=days[0].replace(year=2027))
 
