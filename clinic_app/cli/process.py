@@ -30,6 +30,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--max-frames", type=int, metavar="N", help="process only the first N frames")
     parser.add_argument("--chunk-frames", type=int, default=None, metavar="N",
                         help="frames per saved chunk (at most this much is redone after a crash)")
+    parser.add_argument("--swap-window", type=float, default=None, metavar="S",
+                        help="seconds either side that vote on a left/right swap (default 1.5)")
     parser.add_argument("--no-filter", action="store_true",
                         help="store only the raw series (no smoothed, gap-filled copy)")
     parser.add_argument("--again", action="store_true",
@@ -58,7 +60,9 @@ def _process(args: argparse.Namespace) -> int:
     from clinic_app.services import processing
 
     db = open_db(args)
-    changes = {"max_frames": args.max_frames}
+    changes: dict = {"max_frames": args.max_frames}
+    if args.swap_window is not None:
+        changes["swap_window_s"] = args.swap_window
     if args.max_long_side is not None:
         changes["max_long_side"] = args.max_long_side or None
     opts = processing.ProcessingOptions.from_settings(**changes)

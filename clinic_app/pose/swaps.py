@@ -64,16 +64,34 @@ def orientation(person: PersonFrame, pairs: list[tuple[int, int]]) -> float:
 
 @dataclass
 class SwapRepair:
-    """Relabels the frames of each track that go against their chain's orientation."""
+    """Relabels the frames of each track that go against the orientation around them.
+
+    Within a chain, each frame takes the orientation most frames of the chain within
+    `window_s` seconds either side have (a swapped run is a short minority; a real turn that
+    skipped the side view still switches over at its middle instead of flipping the rest of a
+    long chain). The last `window_s` of an open chain are kept for the next batch.
+    """
 
     convention: str = "blazepose33"
+    fps: float = 30.0
     min_orientation: float = 0.05  # |m| at or below this: a side view, the chain ends
     max_gap_frames: int = 5  # missing longer than this: the chain ends
-    chains: dict[int, dict[str, int]] = field(default_factory=dict)  # track -> votes, last
+    window_s: float = 1.5
+    #: track -> the open chain's last frames as [frame, sign of m] (raw, before repair)
+    chains: dict[int, list[list[int]]] = field(default_factory=dict)
     repaired: int = 0
 
-    def repair(self, frames: list[tuple[int, list[PersonFrame]]]) -> int:
-        """Undo swaps in place in consecutive frames [(frame_index, people)]; returns how many."""
+    @property
+    def window_frames(self) -> int:
+        return max(1, int(round(self.window_s * self.fps)))
+
+    def repair(self, frames: list[tuple[int, list[PersonFrame]]], until: int | None = None) -> int:
+        """Undo swaps in place in consecutive frames [(frame_index, people)]; returns how many.
+
+        Frames from `until` on are a look-ahead: they vote but are neither repaired nor kept
+        for the next batch (they come again, as the next batch's own frames). With a look-ahead
+        of at least `window_frames`, batches give exactly what one batch of everything gives.
+        """
         per_track: dict[int, list[tuple[int, PersonFrame]]] = {}
         for index, people in frames:
             for p in people:
@@ -81,56 +99,76 @@ class SwapRepair:
                     per_track.setdefault(int(p.track_id), []).append((index, p))
         count = 0
         for tid, seq in sorted(per_track.items()):
-            count += self._repair_track(tid, seq)
+            if until is not None and seq[0][0] >= until:
+                continue  # only in the look-ahead: judged with the next batch
+            count += self._repair_track(tid, seq, until)
+        if frames:  # chains that can no longer continue are forgotten
+            first = frames[0][0]
+            self.chains = {t: c for t, c in self.chains.items()
+                           if first - c[-1][0] - 1 <= self.max_gap_frames or t in per_track}
         self.repaired += count
         return count
 
-    def _repair_track(self, tid: int, seq: list[tuple[int, PersonFrame]]) -> int:
+    def _repair_track(self, tid: int, seq: list[tuple[int, PersonFrame]],
+                      until: int | None) -> int:
         n = np.asarray(seq[0][1].keypoints_2d).shape[0]
         pairs = _torso_pairs(self.convention, n)
         perm = flip_permutation(left_right_pairs(self.convention, n), n)
         m = np.array([orientation(p, pairs) for _, p in seq])
         clear = np.isfinite(m) & (np.abs(m) > self.min_orientation)
-        # Chains: runs of clear frames without a long absence. The first may continue the
-        # chain left open by the previous batch.
-        open_chain = self.chains.get(tid)
-        continues = bool(
-            open_chain is not None and clear[0]
-            and seq[0][0] - open_chain["last"] - 1 <= self.max_gap_frames
-        )
-        chains: list[list[int]] = []
+        index = np.array([i for i, _ in seq], np.int64)
+        # Chains: runs of clear frames without a long absence, as (frame, sign) lists. The
+        # first may continue the chain left open by the previous batch.
+        history = self.chains.pop(tid, [])
+        chains: list[tuple[list[list[int]], list[int]]] = []  # (carried, positions in seq)
         current: list[int] = []
-        for k, (index, _) in enumerate(seq):
-            if current and (not clear[k] or index - seq[current[-1]][0] - 1 > self.max_gap_frames):
-                chains.append(current)
-                current = []
+        carried: list[list[int]] = []
+        if history and clear[0] and index[0] - history[-1][0] - 1 <= self.max_gap_frames:
+            carried = history
+        for k in range(len(seq)):
+            if current and (not clear[k] or index[k] - index[current[-1]] - 1 > self.max_gap_frames):
+                chains.append((carried, current))
+                current, carried = [], []
             if clear[k]:
                 current.append(k)
         if current:
-            chains.append(current)
+            chains.append((carried, current))
         count = 0
-        self.chains.pop(tid, None)
-        for c_i, chain in enumerate(chains):
-            votes = int(np.sum(np.sign(m[chain])))
-            if c_i == 0 and continues and chain[0] == 0 and open_chain is not None:
-                votes += int(open_chain["votes"])
-            sign = 1.0 if votes >= 0 else -1.0
-            for k in chain:
-                if np.sign(m[k]) != sign:
+        w = self.window_frames
+        done = [k for k in range(len(seq)) if until is None or index[k] < until]
+        last_committed = done[-1] if done else -1
+        for carried, chain in chains:
+            frames_c = np.array([f for f, _ in carried] + [int(index[k]) for k in chain], np.int64)
+            signs_c = np.array([s for _, s in carried] + [int(np.sign(m[k])) for k in chain],
+                               np.int64)
+            csum = np.concatenate([[0], np.cumsum(signs_c)])
+            lo = np.searchsorted(frames_c, frames_c - w, side="left")
+            hi = np.searchsorted(frames_c, frames_c + w, side="right")
+            votes = csum[hi] - csum[lo]
+            committed = [j for j, k in enumerate(chain, start=len(carried))
+                         if until is None or index[k] < until]
+            for j in committed:
+                k = chain[j - len(carried)]
+                sign = 1 if votes[j] >= 0 else -1
+                if signs_c[j] != sign:
                     repair_swap(seq[k][1], perm)
                     count += 1
-            if chain[-1] == len(seq) - 1:  # still open at the end of the batch
-                self.chains[tid] = {"votes": votes, "last": int(seq[chain[-1]][0])}
+            if committed and chain[committed[-1] - len(carried)] == last_committed:
+                # Open at the end of what is committed: keep its last window for the next batch.
+                end = committed[-1]
+                keep = frames_c[: end + 1] >= frames_c[end] - w
+                self.chains[tid] = [[int(f), int(s)] for f, s in
+                                    zip(frames_c[: end + 1][keep], signs_c[: end + 1][keep],
+                                        strict=True)]
         return count
 
     def get_state(self) -> dict[str, Any]:
-        return {"version": 1, "repaired": self.repaired,
-                "chains": {str(t): dict(c) for t, c in self.chains.items()}}
+        return {"version": 2, "repaired": self.repaired,
+                "chains": {str(t): [list(r) for r in c] for t, c in self.chains.items()}}
 
     def set_state(self, state: dict[str, Any]) -> None:
-        if int(state.get("version", -1)) != 1:
+        if int(state.get("version", -1)) != 2:
             raise InvalidInput("The saved swap-repair state is from another version; "
                                "process the recording again from the start.")
         self.repaired = int(state["repaired"])
-        self.chains = {int(t): {"votes": int(c["votes"]), "last": int(c["last"])}
-                       for t, c in state["chains"].items()}
+        self.chains = {int(t): [[int(f), int(s)] for f, s in c] for t, c in state["chains"].items()}

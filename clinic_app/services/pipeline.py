@@ -3,7 +3,9 @@
 `clinic_app.services.processing` sets a run up (recording, heights, placer, resume) and hands
 it to `Pipeline`, which owns the per-run components and their JSON resume state. A chunk is
 cut only where no track is in a gap the filter may still fill (so chunked filtering equals
-filtering the whole series), at most MAX_CUT_DELAY_FRAMES frames late.
+filtering the whole series), at most MAX_CUT_DELAY_FRAMES frames late, and committed only once
+the frames of the swap repair's window beyond it have been estimated too (so chunked swap
+repair equals repairing the whole series); the resume state is the one taken at the cut.
 """
 
 from __future__ import annotations
@@ -85,7 +87,11 @@ class Pipeline:
         self.roles = RoleAssigner(heights=ctx.heights, params=opts.roles, manual=ctx.manual,
                                   placer=ctx.placer, convention=estimator.convention)
         self.filter = StreamFilter(fps, opts.filter) if opts.filter is not None else None
-        self.swaps = SwapRepair(convention=estimator.convention)
+        self.swaps = SwapRepair(convention=estimator.convention, fps=fps,
+                                window_s=float(opts.swap_window_s))
+        #: Frames estimated past a cut before it is committed (votes on left/right swaps).
+        self.lookahead = self.swaps.window_frames
+        self.pending: tuple[int, dict[str, Any]] | None = None  # (cut, loop state at the cut)
         self.stored_tracks: set[int] = set()
         self.buffer: list[tuple[int, list[PersonFrame]]] = []
         self.last_seen: dict[int, int] = {}  # track -> last frame present (buffer or before)
@@ -94,18 +100,23 @@ class Pipeline:
             self.total = min(self.total, int(opts.max_frames))
 
     # -- resume state --------------------------------------------------------------------
-    def state(self, next_frame: int) -> dict[str, Any]:
+    def _loop_state(self) -> dict[str, Any]:
+        """What the frame loop has learnt so far (taken at a cut, before the look-ahead)."""
         return {
-            "version": 1, "next_frame": next_frame,
             "estimator": self.estimator.get_state(), "tracker": self.tracker.get_state(),
-            "roles": self.roles.get_state(), "swaps": self.swaps.get_state(),
-            "filter": None if self.filter is None else self.filter.get_state(),
-            "stored_tracks": sorted(self.stored_tracks),
+            "roles": self.roles.get_state(),
             "last_seen": {str(k): v for k, v in self.last_seen.items()},
         }
 
+    def state(self, next_frame: int, loop_state: dict[str, Any]) -> dict[str, Any]:
+        return loop_state | {
+            "version": 2, "next_frame": next_frame, "swaps": self.swaps.get_state(),
+            "filter": None if self.filter is None else self.filter.get_state(),
+            "stored_tracks": sorted(self.stored_tracks),
+        }
+
     def restore(self, state: dict[str, Any]) -> None:
-        if int(state.get("version", -1)) != 1 or int(state["next_frame"]) != self.run.frames_done:
+        if int(state.get("version", -1)) != 2 or int(state["next_frame"]) != self.run.frames_done:
             raise InvalidInput(f"Run {self.run.id}'s saved state does not match its stored frames; "
                                "start a new run of this recording.")
         self.estimator.set_state(state["estimator"])
@@ -122,9 +133,10 @@ class Pipeline:
         self.timings[stage] = self.timings.get(stage, 0.0) + seconds
 
     def _may_cut(self, next_frame: int) -> bool:
-        if len(self.buffer) < self.chunk_frames:
+        length = next_frame - self.run.frames_done
+        if length < self.chunk_frames:
             return False
-        if self.filter is None or len(self.buffer) >= self.chunk_frames + MAX_CUT_DELAY_FRAMES:
+        if self.filter is None or length >= self.chunk_frames + MAX_CUT_DELAY_FRAMES:
             return True
         gap = self.filter.max_gap_frames
         return not any(gap_may_be_filled(f, next_frame, gap) for f in self.last_seen.values())
@@ -159,28 +171,40 @@ class Pipeline:
             self._add("estimate", t2 - t1)
             self.buffer.append((index, originals))
             processed += 1
-            if self._may_cut(index + 1):
-                self.flush(index + 1)
+            if self.pending is None and self._may_cut(index + 1):
+                self.pending = (index + 1, self._loop_state())
+            if self.pending is not None and index + 1 >= self.pending[0] + self.lookahead:
+                self.flush(*self.pending)
+                self.pending = None
             if self.task is not None and processed % 5 == 0:
                 self.task.progress(min(1.0, (index + 1) / self.total),
                                    f"Frame {index + 1} of {self.total}")
+        if self.pending is not None:
+            self.flush(*self.pending)
+            self.pending = None
         if self.buffer:
-            self.flush(self.buffer[-1][0] + 1)
+            self.flush(self.buffer[-1][0] + 1, self._loop_state())
         for key, value in self.estimator.timings.items():
             self._add(key, value - t_est0.get(key, 0.0))
         return processed
 
-    def flush(self, stop: int) -> None:
-        """Place the buffered frames with the roles known now and commit them as one chunk."""
+    def flush(self, stop: int, loop_state: dict[str, Any]) -> None:
+        """Place the buffered frames before `stop` with the roles known now and commit them as
+        one chunk, with `loop_state` (taken when frame stop - 1 was done) as resume state.
+
+        Buffered frames from `stop` on are the look-ahead: they vote on left/right swaps of
+        the frames before them and stay buffered for the next chunk.
+        """
         from clinic_app.geometry.placement import place_joints
 
         t0 = time.perf_counter()
         start = self.run.frames_done
-        self.swaps.repair(self.buffer)
+        self.swaps.repair(self.buffer, until=stop)
         decided = self.roles.decide()
         per_track: dict[int, dict[str, list[Any]]] = {}
         size = (int(self.ctx.recording.width), int(self.ctx.recording.height))
-        for index, people in self.buffer:
+        chunk = [(i, people) for i, people in self.buffer if i < stop]
+        for index, people in chunk:
             if not people:
                 continue
             heights = [self.ctx.heights.get(decided.get(_tid(p), ("unknown", ""))[0])
@@ -215,12 +239,13 @@ class Pipeline:
         self._add("placement", time.perf_counter() - t0)
         t1 = time.perf_counter()
         self.stored_tracks |= set(per_track)
-        self.skeletons.commit_chunk(self.run_id, start, stop, chunks, self.state(stop))
+        self.skeletons.commit_chunk(self.run_id, start, stop, chunks,
+                                    self.state(stop, loop_state))
         earlier = {t: decided[t] for t in self.stored_tracks - set(per_track) if t in decided}
         if earlier:  # roles learnt since those tracks were last stored
             self.skeletons.update_track_roles(self.run_id, earlier)
         self.run = dataclasses.replace(self.run, frames_done=stop)
-        self.buffer = []
+        self.buffer = [(i, people) for i, people in self.buffer if i >= stop]
         self._add("database", time.perf_counter() - t1)
         if self.task is not None:
             self.task.progress(min(1.0, stop / self.total), f"Saved frames up to {stop}")

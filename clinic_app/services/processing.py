@@ -37,8 +37,9 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-#: Frames per committed chunk: at most this much work is redone after a crash. Left/right
-#: swaps are decided within a chunk (with votes carried over), so longer chunks decide better.
+#: Frames per committed chunk: at most this much work (plus the swap look-ahead) is redone
+#: after a crash. Roles are decided at each commit, so the first chunk's length is how much
+#: evidence the first placement has.
 DEFAULT_CHUNK_FRAMES = 240
 STAGES = ("decode", "detect", "landmarks", "tracking", "placement", "database")
 
@@ -75,6 +76,9 @@ class ProcessingOptions:
     tracker: TrackerParams = field(default_factory=TrackerParams)
     roles: RoleParams = field(default_factory=RoleParams)
     filter: FilterParams | None = field(default_factory=FilterParams)  # None: no filtered series
+    #: seconds either side whose orientation votes on a left/right swap (also the look-ahead
+    #: estimated past each chunk before it is committed)
+    swap_window_s: float = 1.5
     estimator: dict[str, Any] = field(default_factory=dict)  # backend constructor options
 
     @classmethod
@@ -150,6 +154,7 @@ def run_parameters(opts: ProcessingOptions, estimator: Any, ctx: RunContext) -> 
         "tracker": opts.tracker.as_dict(),
         "roles": opts.roles.as_dict(),
         "filter": None if opts.filter is None else opts.filter.as_dict(),
+        "swap_window_s": opts.swap_window_s,
     }
 
 
@@ -169,8 +174,8 @@ def process_recording(
 
     Without `options`, the clinic's settings (suit colour, placement, processing size) apply.
     A finished run with the same backend, placement and parameters is returned as it is,
-    unless `again` asks for a new one. `chunk_frames` is one of those parameters: roles and
-    left/right swaps are decided chunk by chunk, so it can change the result.
+    unless `again` asks for a new one. `chunk_frames` is one of those parameters: roles are
+    decided chunk by chunk, so it can change the result.
 
     Raises Cancelled after marking the run cancelled when `task` is cancelled; RecordingError
     (its sentence also stored as the run's error) for a missing, changed, corrupt, truncated or
@@ -191,6 +196,8 @@ def process_recording(
                                f"{', '.join(m.value for m in PlacementMethod)}.") from None
     if chunk_frames < 1:
         raise InvalidInput("A chunk must hold at least one frame.")
+    if not opts.swap_window_s > 0:
+        raise InvalidInput("The left/right swap window must be longer than 0 seconds.")
     if opts.max_frames is not None and opts.max_frames < 1:
         raise InvalidInput("The number of frames to process must be at least 1.")
     timings = timings if timings is not None else {}

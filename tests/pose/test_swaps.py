@@ -90,6 +90,32 @@ def test_chain_votes_carry_across_batches_through_json() -> None:
         np.testing.assert_array_equal(p.keypoints_2d, t.keypoints_2d)
 
 
+
+def test_batches_with_a_look_ahead_equal_one_batch() -> None:
+    # A chain that starts just before a batch boundary and runs into a swap-heavy stretch:
+    # only frames beyond the boundary show which orientation is right.
+    rng = np.random.default_rng(4)
+    swapped = {f for f in range(20, 40) if rng.random() < 0.6} | set(range(8, 11))
+    facing = [0.15 if f != 5 else 0.01 for f in range(80)]  # a side view at frame 5
+    def make() -> list[PersonFrame]:
+        return [_person(facing[f], swapped=f in swapped) for f in range(80)]
+
+    whole = make()
+    SwapRepair(window_s=1.0).repair([(f, [p]) for f, p in enumerate(whole)])
+    chunked = make()
+    repair = SwapRepair(window_s=1.0)
+    ahead = repair.window_frames
+    for lo in range(0, 80, 7):
+        hi = min(80, lo + 7)
+        repair.repair([(f, [chunked[f]]) for f in range(lo, min(80, hi + ahead))], until=hi)
+        state = json.loads(json.dumps(repair.get_state()))
+        repair = SwapRepair(window_s=1.0)
+        repair.set_state(state)
+    for a, b in zip(whole, chunked, strict=True):
+        np.testing.assert_array_equal(a.keypoints_2d, b.keypoints_2d)
+    truth = [_person(facing[f]) for f in range(80)]
+    assert all((a.keypoints_2d == t.keypoints_2d).all() for a, t in zip(whole, truth, strict=True))
+
 # -- real video: single_cam02.mp4, whose man comes out swapped in about a quarter of frames --
 
 def _reference_2d(cam: str, scale: float) -> tuple[np.ndarray, dict[str, int]]:
@@ -149,7 +175,7 @@ def test_swaps_in_a_real_clip_are_undone_against_the_reference() -> None:
     finally:
         estimator.close()
     raw_wrong = sum(_left_right_wrong(m, ref[k], idx) for k, m in enumerate(men))
-    SwapRepair().repair(frames)
+    SwapRepair(fps=60.0).repair(frames)  # the clip's rate: a 1.5 s window
     fixed_wrong = sum(_left_right_wrong(m, ref[k], idx) for k, m in enumerate(men))
     assert raw_wrong >= 15, f"the clip no longer shows the swaps this test is about ({raw_wrong})"
     assert fixed_wrong <= 3, f"{fixed_wrong} of 100 frames still swapped (raw: {raw_wrong})"

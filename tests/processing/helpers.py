@@ -17,9 +17,11 @@ from clinic_app.persistence.repositories import SkeletonRepository
 from clinic_app.services import records
 from clinic_app.services.processing import ProcessingOptions
 
-#: Short real-video runs: frames scaled to 640 px on the long side, chunks of 20 frames.
-OPTIONS = dict(max_long_side=640)
+#: Short real-video runs: frames scaled to 640 px on the long side, chunks of 20 frames, a
+#: swap window (and look-ahead) of 0.2 s so that chunks are committed during a 100-frame clip.
+OPTIONS = dict(max_long_side=640, swap_window_s=0.2)
 CHUNK = 20
+CLI_OPTIONS = ["--max-long-side", "640", "--swap-window", "0.2", "--chunk-frames", str(CHUNK)]
 
 
 def options(**changes) -> ProcessingOptions:

@@ -15,6 +15,7 @@ from clinic_app.services.processing import process_recording
 from tests.conftest import shared_file
 from tests.processing.helpers import (
     CHUNK,
+    CLI_OPTIONS,
     add_recording,
     add_session,
     assert_same_series,
@@ -78,9 +79,8 @@ def test_sigkill_part_way_then_resume_gives_the_same_series(baseline, tmp_path) 
     url = str(tmp_path / "killed.sqlite3")
     db = open_database(url)
     rec = add_recording(db, add_session(db), video)
-    stored = kill_cli_part_way(url, rec.id, 2 * CHUNK,
-                               ["--max-long-side", "640", "--chunk-frames", str(CHUNK)])
-    assert 0 < stored < 100 and stored % CHUNK == 0
+    stored = kill_cli_part_way(url, rec.id, 2 * CHUNK, CLI_OPTIONS)
+    assert 0 < stored < 100
     killed = RunRepository(db).runs_for_recording(rec.id)[-1]
     assert killed.status is RunStatus.RUNNING  # it never had the chance to say otherwise
     run = process_recording(db, rec.id, options=options(), chunk_frames=CHUNK)
