@@ -81,7 +81,7 @@ class ProcessingController(QObject):
 
         process = _service_process()
         accepted = inspect.signature(process).parameters
-        given = {k: v for k, v in self._options().items() if v is not None}
+        given = dict(self._options())  # None is a value too (e.g. filter=None: no smoothing)
         from clinic_app.services import processing as svc
 
         opts_cls = getattr(svc, "ProcessingOptions", None)

@@ -22,6 +22,21 @@ FRAMES = 40
 OPTIONS = {"max_long_side": 640, "max_frames": FRAMES, "chunk_frames": 10}
 
 
+def _resume_options() -> dict:
+    """Options under which this short clip is committed in several chunks, so that a cancel
+    part-way leaves frames to resume from: no smoothing (whose gap bridging delays a cut) and a
+    short left/right swap look-ahead (1.5 s = 90 frames at 60 fps, longer than the clip)."""
+    import dataclasses
+
+    from clinic_app.services.processing import ProcessingOptions
+
+    names = {f.name for f in dataclasses.fields(ProcessingOptions)}
+    opts = {"max_long_side": 640, "max_frames": 60, "chunk_frames": 10, "filter": None}
+    if "swap_window_s" in names:
+        opts["swap_window_s"] = 0.2
+    return opts
+
+
 def _prepare(window, video):
     p = window.patients
     p.create_patient("C017", "child", "2019-04")
@@ -144,26 +159,36 @@ def test_cancel_then_resume_after_restart_gives_the_same_series(window, qtbot, d
 
     video = shared_file("pose2sim/multi_cam01.mp4")
     rec = _prepare(window, video)
+    options = _resume_options()
+    frames = options["max_frames"]
+    window.extra_processing_options = options
+    from clinic_app.persistence.repositories import RunRepository
+
+    runs = RunRepository(database)
+
+    def some_frames_saved() -> bool:
+        found = runs.runs_for_recording(rec.id)
+        return bool(found) and found[0].frames_done > 0
+
     q = window.processing.queue
-    q.job_progress.connect(lambda p: window.processing_view.cancel_button.click() if p.fraction >= 0.3 else None)
+    q.job_progress.connect(lambda p: window.processing_view.cancel_button.click()
+                           if some_frames_saved() else None)
     with qtbot.waitSignal(q.job_cancelled, timeout=120_000):
         window.processing.enqueue(rec.id)
     qtbot.waitUntil(lambda: not q.is_busy(), timeout=30_000)
-    from clinic_app.persistence.repositories import RunRepository
-
-    (cancelled,) = RunRepository(database).runs_for_recording(rec.id)
-    assert cancelled.status is RunStatus.CANCELLED and 0 < cancelled.frames_done < FRAMES
+    (cancelled,) = runs.runs_for_recording(rec.id)
+    assert cancelled.status is RunStatus.CANCELLED and 0 < cancelled.frames_done < frames
     window.close()
 
     # the application is opened again: the interrupted run is found and resumed
     again = MainWindow(database)
     qtbot.addWidget(again)
-    again.extra_processing_options = dict(OPTIONS)
+    again.extra_processing_options = options
     assert again.processing.interrupted_recordings() == [rec.id]
     with qtbot.waitSignal(again.processing.queue.job_succeeded, timeout=120_000) as done:
         assert again.processing.resume_interrupted() == [rec.id]
     run = done.args[1]
-    assert run.id == cancelled.id and run.frames_done == FRAMES
+    assert run.id == cancelled.id and run.frames_done == frames
 
     # the same recording processed without a cancel, in another database
     other = open_database(tmp_path / "uninterrupted.sqlite3")
@@ -174,7 +199,8 @@ def test_cancel_then_resume_after_restart_gives_the_same_series(window, qtbot, d
         records.add_height(other, "T02", dt.date(2026, 1, 5), 1.71)
         sess = records.create_session(other, "C017", "T02", dt.date(2026, 2, 2), "imitation game")
         rec2 = records.import_recording(other, sess.id, video)
-        ref_run = process_recording(other, rec2.id, options=ProcessingOptions(max_long_side=640, max_frames=FRAMES),
+        packed = {k: v for k, v in options.items() if k != "chunk_frames"}
+        ref_run = process_recording(other, rec2.id, options=ProcessingOptions.from_settings(**packed),
                                     chunk_frames=10)
         ref = _series(other, ref_run.id)
     finally:
@@ -186,4 +212,39 @@ def test_cancel_then_resume_after_restart_gives_the_same_series(window, qtbot, d
         np.testing.assert_array_equal(a.valid, b.valid)
         np.testing.assert_allclose(a.joints_3d, b.joints_3d, atol=1e-5, equal_nan=True)
         np.testing.assert_allclose(a.keypoints_2d, b.keypoints_2d, atol=1e-3, equal_nan=True)
+    again.processing.queue.wait()
+
+
+def test_closing_mid_run_or_a_crash_leaves_a_run_the_next_start_resumes(window, qtbot, database):
+    """Closing the window stops the run at a chunk boundary; a crash leaves it 'running'.
+    Either way the next start lists it under "Resume interrupted" and finishes the same run."""
+    from clinic_app.gui.main_window import MainWindow
+    from clinic_app.persistence.repositories import RunRepository
+
+    video = shared_file("pose2sim/multi_cam01.mp4")
+    rec = _prepare(window, video)
+    long_run = _resume_options()
+    window.extra_processing_options = long_run
+    q = window.processing.queue
+    runs = RunRepository(database)
+
+    def some_frames_saved() -> bool:
+        found = runs.runs_for_recording(rec.id)
+        return bool(found) and found[0].frames_done > 0
+
+    window.processing.enqueue(rec.id)
+    qtbot.waitUntil(some_frames_saved, timeout=120_000)
+    window.close()  # the close event cancels and waits for the worker thread to end
+    (run,) = RunRepository(database).runs_for_recording(rec.id)
+    assert run.status is RunStatus.CANCELLED and 0 < run.frames_done < long_run["max_frames"]
+    # what a crash leaves behind: the run still marked as running, its chunks committed
+    RunRepository(database).set_status(run.id, RunStatus.RUNNING)
+
+    again = MainWindow(database)
+    qtbot.addWidget(again)
+    again.extra_processing_options = long_run
+    with qtbot.waitSignal(again.processing.queue.job_succeeded, timeout=120_000) as done:
+        again.processing_view.resume_button.click()
+    assert done.args[1].id == run.id and done.args[1].frames_done == long_run["max_frames"]
+    assert again.processing.interrupted_recordings() == []
     again.processing.queue.wait()
