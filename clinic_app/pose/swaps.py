@@ -2,23 +2,24 @@
 
 A pose model sometimes returns a person with every left joint labelled right and vice versa
 (it takes a person facing the camera for one seen from behind). In single_cam02.mp4 this
-happened in 27 of 100 frames, in runs of 1 to 7 frames. A frame-to-frame test (is the flipped
-pose closer to the previous one?) makes things worse there: the model passes through
-intermediate poses over a frame or two, a missed flip is then copied forward, and 54 frames
-ended up wrong.
+happens in about a third of the frames, in runs of 1 to 17 frames. A frame-to-frame test (is
+the flipped pose closer to the previous one?) makes things worse there: the model passes
+through intermediate poses over a frame or two, a missed flip is then copied forward, and
+more than half the frames ended up wrong.
 
 What works is the body's *orientation* m: the mean over shoulders and hips of
 (x_left - x_right) / box size. A person who really turns round passes through a side view,
 where |m| is small; a swap jumps from +m to -m with no side view between. So the frames are
 cut into chains wherever |m| <= `min_orientation` (or the person is missing for a moment),
-and within a chain every frame is given the orientation most of the chain's frames have;
-frames against it are relabelled (`tracking.repair_swap`). On single_cam02 this leaves 1
-wrong frame of 100 (the probe script compared with the reference projected through cam_02),
-and it changes nothing on clips without swaps.
+and within a chain each frame takes the orientation most frames within `window_s` either
+side have; frames against it are relabelled (`tracking.repair_swap`). On single_cam02 this
+leaves no swapped frame of 100 (tests/pose/test_swaps.py compares with the reference
+projected through cam_02), and it changes nothing on clips without swaps.
 
-The processing service calls `repair` on each committed chunk; a chain still open at the end
-keeps its vote count in the JSON state, so later frames follow the majority of everything the
-chain has seen, and a resumed run decides exactly as an uninterrupted one.
+The processing service calls `repair` on each chunk with a look-ahead of one window past the
+chunk (`until`), and an open chain keeps its last window of votes in the JSON state, so
+chunked repair equals repairing the whole series and a resumed run decides as an
+uninterrupted one.
 """
 
 from __future__ import annotations
