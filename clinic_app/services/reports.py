@@ -165,6 +165,9 @@ def export_report(db: Database, child_code: str, out_path: str | os.PathLike[str
 
     if len(notes) > 10_000:
         raise InvalidInput("The notes are longer than 10,000 characters; shorten them.")
+    folder = Path(out_path).expanduser().parent
+    if not folder.is_dir():  # before the measures: say it at once, not after a minute's work
+        raise ReportError(f"The folder {folder} does not exist; choose where to save the report.")
     data = build_report_data(db, child_code, date_from=date_from, date_to=date_to, lang=lang,
                              paper=paper, notes=notes, task=task)
     if task is not None:

@@ -100,3 +100,14 @@ def test_kept_measures_follow_a_role_correction(history) -> None:
     corrected = child_measures(db, CHILD)[0]
     assert corrected.measures.values["coverage_child"] == 0.0
     assert "no-child" in corrected.measures.quality.flags
+
+
+def test_report_refuses_a_missing_folder_and_overlong_notes(history, tmp_path: Path,
+                                                            capsys) -> None:
+    db, _ = history
+    assert main([*_db_arg(db), "report", CHILD, "-o", "/no/such/folder/r.pdf"]) == 2
+    assert "The folder /no/such/folder does not exist" in capsys.readouterr().err
+    assert main([*_db_arg(db), "report", CHILD, "--notes", "x" * 10_001,
+                 "-o", str(tmp_path / "r.pdf")]) == 2
+    assert "notes are longer than 10,000 characters" in capsys.readouterr().err
+    assert not (tmp_path / "r.pdf").exists()
