@@ -70,6 +70,7 @@ class ProcessingQueue(QObject):
         self._current_id: int | None = None
         self._t0 = 0.0
         self._f0: float | None = None
+        self._fmax = 0.0
         self._frames = 1
 
     # --- queries ----------------------------------------------------------------------------
@@ -122,6 +123,7 @@ class ProcessingQueue(QObject):
         self._frames = max(1, int(self._frame_count(rid)))
         self._t0 = time.monotonic()
         self._f0 = None
+        self._fmax = 0.0
         handle = TaskHandle(lambda task, rid=rid: self._process(rid, task), name=f"process-{rid}",
                             nice=self.worker_nice)
         handle.progress.connect(self._on_progress)
@@ -137,6 +139,10 @@ class ProcessingQueue(QObject):
     def _on_progress(self, fraction: float, message: str) -> None:
         if self._current_id is None:
             return
+        # The pipeline reports frames estimated and, later, frames saved (a smaller fraction):
+        # the bar shows the furthest point reached, it never runs backwards.
+        fraction = max(fraction, self._fmax)
+        self._fmax = fraction
         now = time.monotonic()
         if self._f0 is None:  # a resumed run starts part-way: rates count from here
             self._f0, self._t0 = fraction, now

@@ -224,3 +224,21 @@ def test_closing_stops_running_tasks(qtbot):
     assert started.wait(5)
     assert stop_all_tasks(5000)
     assert h.qthread.isFinished()
+
+
+def test_progress_never_runs_backwards(qtbot):
+    """Frames estimated, then frames saved (a smaller fraction): the bar keeps the furthest."""
+    from clinic_app.gui.processing_queue import ProcessingQueue
+
+    def process(rid, task):
+        for f in (0.2, 0.4, 0.25, 0.6, 0.5, 1.0):
+            task.progress(f, "")
+            time.sleep(0.06)
+        return "run"
+
+    q = ProcessingQueue(process, frame_count=lambda rid: 20)
+    seen = []
+    q.job_progress.connect(lambda p: seen.append(p.fraction))
+    with qtbot.waitSignal(q.job_succeeded, timeout=5000):
+        q.enqueue(1)
+    assert seen == sorted(seen) and seen[-1] == 1.0 and 0.6 in seen

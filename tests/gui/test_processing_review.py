@@ -225,7 +225,6 @@ def test_closing_mid_run_or_a_crash_leaves_a_run_the_next_start_resumes(window, 
     rec = _prepare(window, video)
     long_run = _resume_options()
     window.extra_processing_options = long_run
-    q = window.processing.queue
     runs = RunRepository(database)
 
     def some_frames_saved() -> bool:
