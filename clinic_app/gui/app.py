@@ -37,13 +37,20 @@ def run_app(db_url: str | None = None, argv: list[str] | None = None,
         from clinic_app.persistence.database import open_database
 
         db = open_database(db_url or settings.database_url or None)
-    except ClinicError as exc:
-        text, details = describe(exc)
+    except Exception as exc:  # noqa: BLE001 - shown in a window, not a silent exit
+        if not isinstance(exc, ClinicError):
+            log.error("the database could not be opened", exc_info=True)
+        text, details = describe(exc, st.settings_dir() / "logs" / "clinic_app.log")
+        print(f"Error: {text}", file=sys.stderr)  # also for a terminal or a shortcut's log
         box = QMessageBox(QMessageBox.Icon.Critical, "Clinic app", text)
         if details:
             box.setDetailedText(details)
+        if quit_after_s is not None:
+            from PySide6.QtCore import QTimer
+
+            QTimer.singleShot(int(quit_after_s * 1000), box.close)
         box.exec()
-        return exc.exit_code
+        return int(getattr(exc, "exit_code", 1))
     window = create_window(db, settings=settings)
     window.show()
     if quit_after_s is not None:

@@ -268,3 +268,35 @@ def test_clinic_app_gui_starts_and_closes(tmp_path):
                           capture_output=True, text=True, timeout=120, env=env)
     assert proc.returncode == 0, proc.stderr
     assert db.is_file()  # created and migrated on start
+
+
+def test_database_location_from_settings_is_used_at_start(tmp_path, _private_app_home):
+    import os
+    import subprocess
+    import sys
+
+    from clinic_app.services import settings as st
+
+    target = tmp_path / "clinic_server_copy.sqlite3"
+    st.save_settings(st.AppSettings(database_url=str(target)))
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    proc = subprocess.run([sys.executable, "-m", "clinic_app", "gui", "--quit-after", "0.3"],
+                          capture_output=True, text=True, timeout=120, env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert target.is_file()
+
+
+def test_unreadable_database_says_so_and_exits(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    bad = tmp_path / "not_a_database.sqlite3"
+    bad.write_bytes(b"this is not SQLite" * 100)
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    proc = subprocess.run([sys.executable, "-m", "clinic_app", "--db", str(bad), "gui", "--quit-after", "0.3"],
+                          capture_output=True, text=True, timeout=120, env=env)
+    assert proc.returncode != 0
+    assert "Error: Something unexpected went wrong" in proc.stderr
+    assert "clinic_app.log" in proc.stderr  # where the details are
+    assert bad.read_bytes() == b"this is not SQLite" * 100  # nothing written over it
