@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.errors import InvalidInput, RecordingError
 from clinic_app.domain.processing import ProcessingRun
 from clinic_app.domain.skeleton import PersonFrame, TrackChunk
 from clinic_app.domain.task import TaskContext
@@ -155,6 +155,13 @@ class Pipeline:
                 index, frame = next(frames)
             except StopIteration:
                 break
+            except RecordingError:
+                # A damaged file: keep the complete chunk waiting for its look-ahead (the
+                # frames after the damage will never come), then report the damage.
+                if self.pending is not None:
+                    self.flush(*self.pending)
+                    self.pending = None
+                raise
             self._add("decode", time.perf_counter() - t0)
             if index >= self.total:
                 break

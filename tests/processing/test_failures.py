@@ -66,12 +66,15 @@ def _assert_untouched(database, done) -> None:
 def test_truncated_video_fails_the_run_with_one_sentence(database, done_run, tmp_path) -> None:
     rec = add_recording(database, add_session(database), _truncated_avi(tmp_path))
     with pytest.raises(RecordingError) as info:
-        process_recording(database, rec.id, options=options(swap_window_s=0.5), chunk_frames=5)
+        process_recording(database, rec.id, options=options(swap_window_s=1.0), chunk_frames=30)
     message = info.value.user_message
     assert "truncated" in message and message.endswith(".") and "\n" not in message
     run = RunRepository(database).runs_for_recording(rec.id)[-1]
     assert run.status is RunStatus.FAILED and run.error == message
-    assert 0 < run.frames_done < 37  # what was read before the damage is kept, in whole chunks
+    # What was read before the damage is kept in whole chunks, even the chunk still waiting
+    # for its 1 s (10 frames) of look-ahead when the damage came.
+    readable = int(message.split("only ")[1].split(" of")[0])
+    assert 30 <= run.frames_done <= readable
     _assert_untouched(database, done_run)
 
 
