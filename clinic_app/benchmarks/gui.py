@@ -295,8 +295,8 @@ def run(args: argparse.Namespace) -> int:
     result = {"video": str(video), "platform": os.environ.get("QT_QPA_PLATFORM"), **stall, **rates,
               "open3d": o3d}
     qt_rate = rates["qt_free_updates_s"]
-    o3d_rate = o3d.get("images_s")
-    result["chosen_interactive_path"] = "open3d" if o3d_rate and o3d_rate > qt_rate else "qt-painter"
+    o3d_rate = float(o3d.get("images_s") or 0.0)
+    result["chosen_interactive_path"] = "open3d" if o3d_rate > qt_rate else "qt-painter"
     if args.json:
         print(json.dumps(result, indent=2, default=str))
         return 0

@@ -170,9 +170,9 @@ class CalibrationView(QWidget):
             sb.setDecimals(2)
             sb.setSuffix(" px")
         self.img_w, self.img_h = QSpinBox(), QSpinBox()
-        for sb in (self.img_w, self.img_h):
-            sb.setRange(0, 20000)
-            sb.setSuffix(" px")
+        for size_box in (self.img_w, self.img_h):
+            size_box.setRange(0, 20000)
+            size_box.setSuffix(" px")
         self.board_cols, self.board_rows = QSpinBox(), QSpinBox()
         self.board_cols.setRange(2, 40)
         self.board_cols.setValue(9)

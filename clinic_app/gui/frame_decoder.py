@@ -67,7 +67,8 @@ class FrameDecoder(QObject):
                     self._cond.wait()
                 if self._closed:
                     return
-                index, self._wanted = self._wanted, None
+                index: int = self._wanted if self._wanted is not None else -1
+                self._wanted = None
                 image = self._cache.get(index)
             if image is not None:
                 self.frame_ready.emit(index, image)

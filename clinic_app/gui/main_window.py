@@ -138,15 +138,18 @@ class MainWindow(QMainWindow):
     # --- menus and shortcuts ----------------------------------------------------------------
     def _build_menus(self) -> None:
         file_menu = self.menuBar().addMenu("&File")
-        self.settings_action = QAction("Settings\u2026", self, shortcut=QKeySequence("Ctrl+,"))
+        self.settings_action = QAction("Settings\u2026", self)
+        self.settings_action.setShortcut(QKeySequence("Ctrl+,"))
         self.settings_action.triggered.connect(self.open_settings)
         file_menu.addAction(self.settings_action)
         file_menu.addSeparator()
-        quit_action = QAction("Quit", self, shortcut=QKeySequence.StandardKey.Quit)
+        quit_action = QAction("Quit", self)
+        quit_action.setShortcut(QKeySequence(QKeySequence.StandardKey.Quit))
         quit_action.triggered.connect(self.close)
         file_menu.addAction(quit_action)
         help_menu = self.menuBar().addMenu("&Help")
-        self.help_action = QAction("Keyboard shortcuts", self, shortcut=QKeySequence("F1"))
+        self.help_action = QAction("Keyboard shortcuts", self)
+        self.help_action.setShortcut(QKeySequence("F1"))
         self.help_action.triggered.connect(self.show_shortcuts)
         help_menu.addAction(self.help_action)
 
@@ -158,9 +161,15 @@ class MainWindow(QMainWindow):
 
         for i, name in enumerate(self.PAGES):
             add(f"Ctrl+{i + 1}", lambda n=name: self.show_page(n))
-        add("Ctrl+N", lambda: (self.show_page("patients"), self.patients.open_new_patient_dialog()))
-        add("Ctrl+F", lambda: (self.show_page("patients"), self.patients_view.search.setFocus()))
-        add("Ctrl+I", lambda: (self.show_page("sessions"), self.sessions.choose_file_to_import()))
+        def then(page: str, fn):
+            def go() -> None:
+                self.show_page(page)
+                fn()
+            return go
+
+        add("Ctrl+N", then("patients", self.patients.open_new_patient_dialog))
+        add("Ctrl+F", then("patients", self.patients_view.search.setFocus))
+        add("Ctrl+I", then("sessions", self.sessions.choose_file_to_import))
         add("Ctrl+P", self.sessions_view.process_button.click)
         add("Ctrl+R", self.sessions_view.review_button.click)
         add("Ctrl+E", self.patients_view.report_button.click)

@@ -227,7 +227,9 @@ class PatientsController(QObject):
         if rec is None:
             return None
         d = HeightDialog(self.view, "Correct height")
-        d.date.setDate(rec.measured_on)
+        from PySide6.QtCore import QDate
+
+        d.date.setDate(QDate(rec.measured_on.year, rec.measured_on.month, rec.measured_on.day))
         d.height_m.setValue(rec.height_m)
         d.source.setEnabled(False)
         d.buttons.accepted.connect(lambda: self._accept_height(d, rec.id))

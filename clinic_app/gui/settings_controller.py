@@ -9,7 +9,7 @@ from PySide6.QtCore import QObject, QPointF, Signal
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QFileDialog
 
-from clinic_app.domain.errors import ClinicError
+from clinic_app.domain.errors import ClinicError, RecordingError
 from clinic_app.domain.processing import PlacementMethod
 from clinic_app.gui.errors import show_error
 from clinic_app.gui.settings_view import SettingsView, SuitPickerDialog
@@ -113,6 +113,9 @@ class SettingsController(QObject):
             frames.close()
         except Exception as exc:  # noqa: BLE001
             show_error(self.view, exc)
+            return None
+        if image is None:
+            show_error(self.view, RecordingError(f"Frame {frame_index} of {video_path} cannot be shown."))
             return None
         d = SuitPickerDialog(image, self.view)
         d.picker.picked.connect(lambda pt: self._sample(d, bgr, pt))

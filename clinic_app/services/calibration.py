@@ -94,7 +94,7 @@ def detect_people(video_path: str | os.PathLike[str], frame_index: int,
     if not ok or frame is None:
         raise RecordingError(f"Frame {frame_index} of {Path(video_path).name} cannot be read.")
     own = estimator is None
-    if own:
+    if estimator is None:
         from clinic_app.pose.factory import create_estimator
 
         estimator = create_estimator()
@@ -170,7 +170,8 @@ def checkerboard_intrinsics(images: Sequence[str | os.PathLike[str] | np.ndarray
         raise InvalidInput("Enter the checkerboard's inner corners (at least 2 x 2) and square size.")
     board = np.zeros((rows * cols, 3), np.float32)
     board[:, :2] = np.mgrid[0:cols, 0:rows].T.reshape(-1, 2) * square_m
-    obj_pts, img_pts, size = [], [], None
+    obj_pts, img_pts = [], []
+    size: tuple[int, int] | None = None
     criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 1e-3)
     for item in images:
         img = item if isinstance(item, np.ndarray) else cv2.imread(str(item))
@@ -179,14 +180,14 @@ def checkerboard_intrinsics(images: Sequence[str | os.PathLike[str] | np.ndarray
         gray = img if img.ndim == 2 else cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
         if size is not None and gray.shape[::-1] != size:
             raise InvalidInput("All checkerboard photos must have the same size (same camera, same setting).")
-        size = gray.shape[::-1]
+        size = (int(gray.shape[1]), int(gray.shape[0]))
         found, corners = cv2.findChessboardCorners(gray, (cols, rows))
         if not found:
             continue
         corners = cv2.cornerSubPix(gray, corners, (5, 5), (-1, -1), criteria)
         obj_pts.append(board)
         img_pts.append(corners)
-    if len(obj_pts) < 3:
+    if len(obj_pts) < 3 or size is None:
         raise FittingError(
             f"The checkerboard was found in {len(obj_pts)} of {len(images)} photos; at least 3 are "
             f"needed. Check the inner corner count ({cols} x {rows}) and that the whole board is in view."
