@@ -120,14 +120,28 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database,
     assert picture and (tmp_path / "frame.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
     # click the first skeleton's box centre; the menu's choice stores a manual override
-    target = overlays[0]
-    target_series = next(s for s in review.series if s.track_id == target.track_id)
-    centre = window.review_view.video.to_widget(target.box_xyxy.reshape(2, 2)).mean(0)
     from PySide6.QtCore import QPointF
 
-    assert window.review_view.video.track_at(QPointF(*centre)) is not None
+    video_view = window.review_view.video
+
+    def centre_of(o):
+        return video_view.to_widget(o.box_xyxy.reshape(2, 2)).mean(0)
+
+    # a skeleton whose box centre is not covered by a smaller box (that one would win the click)
+    target = next(o for o in overlays if video_view.track_at(QPointF(*centre_of(o))) == o.track_id)
+    target_series = next(s for s in review.series if s.track_id == target.track_id)
+    centre = centre_of(target)
     other = "therapist" if target.role == "child" else "child"
-    review.set_role(target.track_id, other)
+    from PySide6.QtCore import QPoint, Qt
+    from PySide6.QtWidgets import QApplication, QMenu
+
+    qtbot.mouseClick(window.review_view.video, Qt.MouseButton.LeftButton,
+                     pos=QPoint(int(centre[0]), int(centre[1])))
+    menus = [w for w in QApplication.topLevelWidgets() if isinstance(w, QMenu) and w.isVisible()]
+    assert len(menus) == 1
+    (choice,) = [a for a in menus[0].actions() if other in a.text()]
+    choice.trigger()
+    menus[0].close()
     from clinic_app.persistence.repositories import SkeletonRepository
 
     codes = window.review_view.timeline.coverage_codes()
