@@ -255,4 +255,7 @@ class Pipeline:
         self.buffer = [(i, people) for i, people in self.buffer if i >= stop]
         self._add("database", time.perf_counter() - t1)
         if self.task is not None:
-            self.task.progress(min(1.0, stop / self.total), f"Saved frames up to {stop}")
+            # The fraction is of frames estimated (never going back); the message says what is
+            # saved, which trails by the look-ahead.
+            done = self.buffer[-1][0] + 1 if self.buffer else stop
+            self.task.progress(min(1.0, done / self.total), f"Saved frames up to {stop}")
