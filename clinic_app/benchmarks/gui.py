@@ -71,6 +71,8 @@ class _LatenessProbe:
         self.late_ms.append(late)
         if late > self.explain_ms:
             self.explained.append((late, (cpu - self._last_cpu) * 1000.0, _other_threads()))
+            # the explaining is the probe's own work: it must not count as the next stall
+            now, cpu = time.perf_counter(), time.thread_time()
         self._last, self._last_cpu = now, cpu
 
     def start(self) -> None:
@@ -91,8 +93,9 @@ def _other_threads() -> str:
     for tid, frame in sys._current_frames().items():
         if tid == main:
             continue
-        st = traceback.extract_stack(frame)[-2:]
-        where = " < ".join(f"{f.name} ({Path(f.filename).name}:{f.lineno})" for f in reversed(st))
+        # no source lines: reading files here would itself stall the GUI thread
+        st = traceback.StackSummary.extract(traceback.walk_stack(frame), limit=2, lookup_lines=False)
+        where = " < ".join(f"{f.name} ({Path(f.filename).name}:{f.lineno})" for f in st)
         if "wait" not in where:
             out.append(f"{names.get(tid, tid)}: {where}")
     return "; ".join(out) or "all other threads waiting"

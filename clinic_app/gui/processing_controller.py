@@ -40,6 +40,22 @@ def _service_process() -> Callable[..., Any]:
     return process_recording
 
 
+#: Modules the first processing job would otherwise import on its worker thread, holding the
+#: interpreter lock while the window waits (measured: stalls of ~40 ms at the first job).
+_WARM_UP = ("clinic_app.services.pipeline", "clinic_app.pose.blazepose.backend",
+            "clinic_app.pose.tracking", "clinic_app.pose.roles", "clinic_app.pose.filtering")
+
+
+def _warm_up_imports() -> None:
+    import importlib
+
+    for name in _WARM_UP:
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            log.debug("warm-up import of %s failed", name, exc_info=True)
+
+
 class ProcessingController(QObject):
     run_finished = Signal(int, object)  # recording id, ProcessingRun
 
@@ -68,6 +84,8 @@ class ProcessingController(QObject):
             self.available = True
         except ProcessingUnavailable:
             self.available = False
+        else:
+            _warm_up_imports()
 
     # --- the job ----------------------------------------------------------------------------
     def _process(self, recording_id: int, task: TaskContext) -> Any:
