@@ -261,3 +261,22 @@ def test_closing_mid_run_or_a_crash_leaves_a_run_the_next_start_resumes(window, 
     assert done.args[1].id == run.id and done.args[1].frames_done == long_run["max_frames"]
     assert again.processing.interrupted_recordings() == []
     again.processing.queue.wait()
+
+
+def test_two_queued_recordings_run_one_after_another(window, qtbot, database):
+    first = shared_file("pose2sim/multi_cam01.mp4")
+    second = shared_file("pose2sim/single_cam01.mp4")
+    rec1 = _prepare(window, first)
+    rec2 = window.sessions.import_recording(str(second))
+    window.extra_processing_options = dict(OPTIONS, max_frames=15)
+    q = window.processing.queue
+    order, started = [], []
+    q.job_started.connect(lambda rid: started.append((rid, q.pending())))
+    q.job_succeeded.connect(lambda rid, run: order.append((rid, run.status, run.frames_done)))
+    assert window.processing.enqueue(rec1.id) and window.processing.enqueue(rec2.id)
+    assert not window.processing.enqueue(rec2.id)  # already waiting
+    assert window.processing_view.queue.count() == 1  # the second one is shown as waiting
+    qtbot.waitUntil(lambda: len(order) == 2, timeout=120_000)
+    assert order == [(rec1.id, RunStatus.DONE, 15), (rec2.id, RunStatus.DONE, 15)]
+    assert started == [(rec1.id, []), (rec2.id, [])]  # the first started at once, alone
+    assert window.processing_view.history.count() == 2
