@@ -79,8 +79,16 @@ def progress_chart(series: list[tuple[str, MeasureProgress]], title: str, unit: 
         lo, hi = min(values), max(values)
         if hi - lo < 1e-3 * max(1.0, abs(hi)):  # a constant: centre it, no 1e-6 tick labels
             ax.set_ylim(lo - max(1.0, abs(lo) * 0.1), hi + max(1.0, abs(hi) * 0.1))
-    ax.ticklabel_format(axis="y", style="plain", useOffset=False)
     ax.set_title(title, fontsize=7.5)
+    if not values:
+        # Nothing measured yet (e.g. the child was not reconstructed): say so rather than
+        # draw empty axes dated 1970.
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.text(0.5, 0.5, i18n.text(lang, "chart_empty"), transform=ax.transAxes,
+                ha="center", va="center", fontsize=7, color="#666666")
+        return png_bytes(fig)
+    ax.ticklabel_format(axis="y", style="plain", useOffset=False)
     ax.set_ylabel(i18n.unit_symbol(unit), fontsize=7)
     ax.tick_params(labelsize=6)
     locator = mdates.AutoDateLocator(minticks=3, maxticks=6)

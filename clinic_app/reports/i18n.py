@@ -55,6 +55,8 @@ _TEXT: dict[str, dict[str, str]] = {
     "chart_date": {"en": "session date", "pt": "data da sessão"},
     "chart_good": {"en": "good quality", "pt": "boa qualidade"},
     "chart_poor": {"en": "poor data", "pt": "dados fracos"},
+    "chart_empty": {"en": "no session with this measure yet",
+                    "pt": "ainda sem sessões com esta medida"},
     "chart_trend": {"en": "trend", "pt": "tendência"},
     "sessions": {"en": "Sessions", "pt": "Sessões"},
     "session_heading": {"en": "Session {day} (recording {recording})",
