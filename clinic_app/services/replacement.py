@@ -1,0 +1,197 @@
+"""Re-placing a finished run's people after their roles were corrected.
+
+CRMH-p's depth of a person follows from the height of the role they have (eq. 2 with
+f = focal_model(height)), and metric-height scales the body to that height. A track whose role
+the therapist corrects in review (or that the run learnt late) was placed with the wrong
+height; this service places every track again with the height of its final role (the user's
+manual role first) from what the run stored: the 2D keypoints, boxes and confidences, and the
+root-relative body (the stored joints less their pelvis). The weak-perspective camera is fitted
+again from those (geometry.weak_perspective), so no frame has to be decoded or estimated
+again: seconds for an hour, where processing again would take an hour.
+
+The result is a new run, derived from the old one (its parameters say so and which role each
+track had); the old run stays as it was. Reports and review use the newest finished run of a
+recording, so they show the corrected placement at once.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.focal import FocalModel
+from clinic_app.domain.processing import ProcessingRun, RunStatus
+from clinic_app.domain.sessions import CameraIntrinsics
+from clinic_app.domain.skeleton import PersonFrame, SkeletonSeries, TrackChunk
+from clinic_app.domain.task import TaskContext
+
+if TYPE_CHECKING:
+    from clinic_app.persistence.database import Database
+
+#: Frames per committed chunk of the derived run.
+CHUNK_FRAMES = 3000
+
+
+def placer_from_parameters(info: dict[str, Any]) -> Any:
+    """The placer a run used, rebuilt from the placement parameters it recorded."""
+    from clinic_app.geometry.placement import make_placer
+
+    method = info.get("method")
+    fm = info.get("focal_model") or None
+    focal_model = None
+    if fm is not None:
+        focal_model = FocalModel(id=fm.get("id"), name=str(fm.get("name", "")),
+                                 slope=float(fm["slope"]), intercept=float(fm["intercept"]))
+    k = info.get("intrinsics") or None
+    intrinsics = None
+    if k is not None:
+        intrinsics = CameraIntrinsics(float(k["fx"]), float(k["fy"]), float(k["cx"]),
+                                      float(k["cy"]), int(k["width"]), int(k["height"]))
+    kwargs: dict[str, Any] = {}
+    for key in ("stature_ratio", "lateral_focal_px"):
+        if info.get(key) is not None:
+            kwargs[key] = float(info[key])
+    return make_placer(str(method), focal_model=focal_model, focal_px=info.get("focal_px"),
+                       intrinsics=intrinsics, mu=float(info.get("mu", 2.0)), **kwargs)
+
+
+def root_relative(joints: np.ndarray, convention: str) -> np.ndarray:
+    """(N, J, 3) joints less their pelvis (the mean of the hips): the body before placement."""
+    from clinic_app.geometry.conventions import get_convention
+
+    conv = get_convention(convention)
+    hips = [conv.index("left_hip"), conv.index("right_hip")]
+    pelvis = np.asarray(joints, np.float64)[:, hips].mean(axis=1, keepdims=True)
+    return np.asarray(joints, np.float64) - pelvis
+
+
+def replace_series(series: SkeletonSeries, placer: Any, height_m: float | None,
+                   image_size: tuple[int, int]) -> SkeletonSeries:
+    """The same person placed again with `height_m` (None: the body's own stature)."""
+    from clinic_app.geometry.placement import place_joints
+    from clinic_app.geometry.weak_perspective import fit_weak_perspective
+
+    out = series.joints_3d.astype(np.float64).copy()
+    ok = np.flatnonzero(series.valid)
+    if ok.size:
+        rel = root_relative(series.joints_3d[ok], series.convention)
+        kp = series.keypoints_2d[ok].astype(np.float64)
+        conf = series.confidences[ok].astype(np.float64)
+        boxes = series.boxes[ok].astype(np.float64)
+        cams = fit_weak_perspective(rel, kp, conf, boxes)
+        people = [PersonFrame(box_xyxy=boxes[i], keypoints_2d=kp[i], confidences=conf[i],
+                              joints_3d=rel[i], cam=cams[i], convention=series.convention)
+                  for i in range(ok.size)]
+        out[ok] = place_joints(placer, people, [height_m] * ok.size, image_size)
+    joints = out.astype(np.float32)
+    valid = series.valid & np.isfinite(joints).all(axis=(1, 2))
+    return dataclasses.replace(series, joints_3d=joints, valid=valid)
+
+
+def _chunk(series: SkeletonSeries, lo: int, hi: int, role: str, cue: str) -> TrackChunk | None:
+    sel = (series.frames >= lo) & (series.frames < hi)
+    if not sel.any():
+        return None
+    return TrackChunk(
+        track_id=series.track_id, role=role, role_cue=cue, convention=series.convention,
+        frames=series.frames[sel].astype(np.int32), joints_3d=series.joints_3d[sel],
+        keypoints_2d=series.keypoints_2d[sel], confidences=series.confidences[sel],
+        boxes=series.boxes[sel], valid=series.valid[sel], filtered=series.filtered,
+    )
+
+
+def _finished(db: Database, run_id: int) -> ProcessingRun:
+    from clinic_app.persistence.repositories import RunRepository
+
+    run = RunRepository(db).get_run(run_id)
+    if run.status is not RunStatus.DONE:
+        raise InvalidInput(f"Run {run_id} is {run.status.value}; finish it (process the "
+                           "recording again to resume) before correcting its roles.")
+    return run
+
+
+def replace_with_roles(db: Database, run_id: int, *,
+                       task: TaskContext | None = None) -> ProcessingRun:
+    """A new finished run: `run_id`'s people placed with the heights of their final roles.
+
+    Raises InvalidInput for a run that is not finished (resume it first) or holds no person.
+    """
+    from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+    from clinic_app.pose.filtering import FilterParams, filter_series
+    from clinic_app.services import records
+
+    runs, skeletons = RunRepository(db), SkeletonRepository(db)
+    run = _finished(db, run_id)
+    tracks = skeletons.tracks(run_id)
+    if not tracks:
+        raise InvalidInput(f"Run {run_id} holds no person to place again.")
+    recording = records.get_recording(db, run.recording_id)
+    params = dict(run.parameters)
+    placer = placer_from_parameters(params.get("placement") or {"method": run.placement.value})
+    heights: dict[str, float | None] = params.get("heights_m") or {}
+    filter_params = params.get("filter")
+    image_size = (int(recording.width), int(recording.height))
+
+    roles = {t.track_id: (t.manual_role or t.role, t.role_cue) for t in tracks}
+    placed: list[SkeletonSeries] = []
+    for k, info in enumerate(tracks):
+        if task is not None:
+            task.check_cancelled()
+            task.progress(k / len(tracks), f"Placing person {info.track_id} again")
+        role = roles[info.track_id][0]
+        raw = skeletons.load_series(run_id, info.track_id)
+        raw = replace_series(raw, placer, heights.get(role), image_size)
+        placed.append(raw)
+        if filter_params is not None:
+            placed.append(filter_series(raw, FilterParams(**filter_params)))
+
+    derived = params | {
+        "replaced_from": int(run_id),
+        "roles": {str(t): r for t, (r, _) in sorted(roles.items())},
+    }
+    new = runs.create_run(int(recording.id), run.backend, run.backend_version, run.placement,
+                          derived)
+    new_id = int(new.id)  # type: ignore[arg-type]
+    runs.set_status(new_id, RunStatus.RUNNING)
+    last = max((int(s.frames[-1]) + 1 for s in placed if len(s)), default=0)
+    total = max(int(run.frames_done), last)
+    for lo in range(0, max(total, 1), CHUNK_FRAMES):
+        hi = min(lo + CHUNK_FRAMES, total)
+        chunks = [c for s in placed
+                  if (c := _chunk(s, lo, hi, *roles[s.track_id])) is not None]
+        skeletons.commit_chunk(new_id, lo, hi, chunks, None)
+    skeletons.update_track_roles(new_id, {t: rc for t, rc in roles.items()})
+    for t in tracks:
+        if t.manual_role is not None:
+            skeletons.set_manual_role(new_id, t.track_id, t.manual_role)
+    done = runs.set_status(new_id, RunStatus.DONE, fps_measured=run.fps_measured)
+    if task is not None:
+        task.progress(1.0, f"Run {new_id} holds the corrected placement")
+    return done
+
+
+def set_roles_and_replace(db: Database, run_id: int, roles: dict[int, str | None], *,
+                          task: TaskContext | None = None) -> ProcessingRun:
+    """Store the user's roles for tracks of `run_id` (None: back to automatic) and re-place.
+
+    The roles are stored on the old run too, so its review shows what the user said.
+    """
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    allowed = {"child", "therapist", "unknown", None}
+    bad: Sequence[str | None] = [r for r in roles.values() if r not in allowed]
+    if bad:
+        raise InvalidInput(f"A role must be child, therapist or unknown, not {bad[0]!r}.")
+    _finished(db, run_id)
+    skeletons = SkeletonRepository(db)
+    known = {t.track_id for t in skeletons.tracks(run_id)}
+    missing = sorted(set(map(int, roles)) - known)
+    if missing:
+        raise InvalidInput(f"Run {run_id} has no person (track) {missing[0]}.")
+    for track_id, role in roles.items():
+        skeletons.set_manual_role(run_id, int(track_id), role)
+    return replace_with_roles(db, run_id, task=task)
