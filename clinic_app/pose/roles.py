@@ -36,7 +36,7 @@ from clinic_app.domain.skeleton import PersonFrame, RoleCue
 from clinic_app.pose.tracking import torso_hsv
 
 UNKNOWN_ROLE = "unknown"
-_STATE_VERSION = 2
+_STATE_VERSION = 3
 _MAX_GEOMETRY_SAMPLES = 3000  # per track: enough for medians, a bounded resume state
 
 
@@ -94,6 +94,7 @@ class _TrackEvidence:
     frames: int = 0  # frames with a readable torso
     suit_frames: int = 0
     seen: int = 0  # frames the track was present at all
+    box_height_px: float = 0.0  # sum over the frames seen, for the mean apparent size
 
 
 @dataclass
@@ -123,6 +124,9 @@ class RoleAssigner:
                 continue
             ev = self.evidence.setdefault(int(person.track_id), _TrackEvidence())
             ev.seen += 1
+            box = np.asarray(person.box_xyxy, dtype=np.float64)
+            if box.shape == (4,) and np.isfinite(box).all():
+                ev.box_height_px += float(box[3] - box[1])
             pixels = None if frame_bgr is None else torso_hsv(person, frame_bgr)
             if pixels is not None and len(pixels) > 0:
                 ev.frames += 1
@@ -172,9 +176,21 @@ class RoleAssigner:
         return best
 
     def _main_tracks(self, exclude: set[int]) -> list[int]:
-        """Tracks by how often they were seen, most first (ties by id)."""
-        return sorted((t for t in self.evidence if t not in exclude),
-                      key=lambda t: (-self.evidence[t].seen, t))
+        """The session's participants first: tracks seen in at least half as many frames as
+        the most-seen one, larger in the image first (a bystander at the back of the room is
+        as present as the child but smaller); then the rarely seen ones, most seen first."""
+        tracks = [t for t in self.evidence if t not in exclude]
+        if not tracks:
+            return []
+        most = max(self.evidence[t].seen for t in tracks)
+
+        def key(t: int) -> tuple[int, float, int, int]:
+            ev = self.evidence[t]
+            often = ev.seen * 2 >= most
+            size = ev.box_height_px / ev.seen if ev.seen else 0.0
+            return (0 if often else 1, -size if often else 0.0, -ev.seen, t)
+
+        return sorted(tracks, key=key)
 
     def geometry_scores(self, a: int, b: int) -> tuple[float, float, int] | None:
         """Cost (m) with a as the child and b the therapist, the other way round, and the

@@ -179,3 +179,19 @@ def test_bad_colour_range_is_refused() -> None:
         RoleParams(suit_hsv_low=(200, 0, 0))
     with pytest.raises(InvalidInput):
         RoleParams(suit_hsv_low=(150, 0, 0), suit_hsv_high=(90, 255, 255))
+
+
+def test_a_bystander_as_present_as_the_participants_is_not_taken_for_one():
+    """Three people in every frame: the small one at the back is not among the two compared."""
+    assigner = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
+    for _ in range(20):
+        assigner.observe([_person(0, (40, 200, 80, 260)),  # bystander, 60 px tall
+                          _person(1, (300, 100, 420, 400)),
+                          _person(2, (500, 60, 640, 470))], None)
+    assert assigner._main_tracks(set())[:2] == [2, 1]
+    # A track seen in under half the frames ranks after the participants, however large.
+    for _ in range(30):
+        assigner.observe([_person(1, (300, 100, 420, 400)), _person(2, (500, 60, 640, 470))],
+                         None)
+    assigner.observe([_person(3, (0, 0, 700, 720))], None)
+    assert assigner._main_tracks(set())[-1] == 3
