@@ -1,10 +1,16 @@
 """`clinic-app demo`: the main job end to end on a real recording.
 
-Registers a child and a therapist with heights, creates a session, imports a recording,
-reconstructs both people in 3D with CRMH-p into the clinic database, and writes the child's
-progress report as a PDF. Running it again reuses what is already stored (the same recording
-is recognised by its sha256; a finished run is not repeated). Where there is a screen, the
-desktop application opens on the result unless --no-gui is given.
+Registers a child and a therapist with heights, creates a session, imports a recording
+(with its camera's intrinsics where a Pose2Sim calibration.toml lies beside it), reconstructs
+the people in 3D with CRMH-p into the clinic database, and writes the child's progress report
+as a PDF. Running it again reuses what is already stored (the same recording is recognised by
+its sha256; a finished run is not repeated). Where there is a screen, the desktop application
+opens on the result unless --no-gui is given.
+
+The reference clip shows two adults and no blue suit, so neither the suit nor the geometry can
+say who is the child. The demo then does what a therapist does in review: it marks the person
+nearer the camera as the child and the other main person as the therapist, and the run's people
+are placed again with those heights (services.replacement).
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ from pathlib import Path
 
 DEFAULT_VIDEO = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "pose2sim" / "multi_cam01.mp4"
 CHILD_CODE = "DEMO-C01"
+CAMERA_NAME = "Pose2Sim cam_01"
 THERAPIST_CODE = "DEMO-T01"
 
 
@@ -74,10 +81,11 @@ def run(args: argparse.Namespace) -> int:
     digest = sha256_of(video)
     recording = next((r for r in records.list_recordings(db) if r.sha256 == digest), None)
     if recording is None:
+        camera = _register_camera(db, video)
         session = records.create_session(db, CHILD_CODE, THERAPIST_CODE, today,
                                          activity="imitation game (demo)")
         try:
-            recording = records.import_recording(db, session.id, video)
+            recording = records.import_recording(db, session.id, video, camera_name=camera)
         except DuplicateError:  # imported meanwhile by another process
             recording = next(r for r in records.list_recordings(db) if r.sha256 == digest)
         print(f"Imported {video.name}: {recording.frame_count} frames, "
@@ -95,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
     print(file=sys.stderr)
     print(f"Run {run_.id}: {run_.status.value}, {run_.frames_done} frames, "
           f"{(run_.fps_measured or 0):.1f} fps, placement {run_.placement.value}")
+    run_ = _roles_as_in_review(db, run_)
 
     out = export_report(db, CHILD_CODE, args.output, lang=args.lang)
     print(f"Report written: {Path(out).resolve()}")
@@ -103,3 +112,56 @@ def run(args: argparse.Namespace) -> int:
 
         return run_app(args.db)
     return 0
+
+
+def _register_camera(db, video: Path) -> str | None:
+    """The camera of a Pose2Sim clip (intrinsics from calibration.toml beside it), if any."""
+    from clinic_app.domain.errors import DuplicateError, NotFound
+    from clinic_app.io.pose2sim_calibration import read_pose2sim_calibration
+    from clinic_app.services import records
+
+    toml = video.with_name("calibration.toml")
+    if not toml.is_file() or "cam01" not in video.stem:
+        return None
+    try:
+        return records.get_camera(db, CAMERA_NAME).name
+    except NotFound:
+        pass
+    cam = read_pose2sim_calibration(toml)["cam_01"]
+    k = cam.intrinsics
+    try:
+        records.add_camera(db, CAMERA_NAME, width=k.width, height=k.height, intrinsics=k,
+                           distortion=cam.distortion)
+    except DuplicateError:
+        pass
+    print(f"Registered camera {CAMERA_NAME}: fx {k.fx:.0f} px, {k.width}x{k.height}")
+    return CAMERA_NAME
+
+
+def _roles_as_in_review(db, run):
+    """Mark the nearer main person as the child where no cue decided the roles."""
+    import numpy as np
+
+    from clinic_app.persistence.repositories import SkeletonRepository
+    from clinic_app.services.replacement import set_roles_and_replace
+
+    skeletons = SkeletonRepository(db)
+    tracks = skeletons.tracks(run.id)
+    if {t.manual_role or t.role for t in tracks} >= {"child", "therapist"}:
+        return run
+    main = sorted(tracks, key=lambda t: -t.frames_valid)[:2]
+    if len(main) < 2:
+        print("Only one person was reconstructed; the report shows them as found.")
+        return run
+
+    def depth(track_id: int) -> float:
+        series = skeletons.load_series(run.id, track_id)
+        z = series.joints_3d[series.valid][..., 2]
+        return float(np.nanmedian(z)) if z.size else float("inf")
+
+    child, therapist = sorted(main, key=lambda t: depth(t.track_id))
+    print(f"No suit or geometric cue named the child in this clip of two adults; as in review, "
+          f"person {child.track_id} (nearer) is marked as the child and person "
+          f"{therapist.track_id} as the therapist, and both are placed again.")
+    return set_roles_and_replace(db, run.id, {child.track_id: "child",
+                                              therapist.track_id: "therapist"})
