@@ -236,6 +236,12 @@ _register(
             + [(f"{s}_wrist", f"{s}_index") for s in ("left", "right")],
         ),
         {**_BASE_COMMON, "head": _EARS},
+        # Fitted on real video (tests/services/test_focal.py measures it again): the bundled
+        # BlazePose backend over pose2sim/single_cam01.mp4 at 640 px long side, the man's world
+        # landmarks in all 100 frames, median bone chain 1.420 m (5-95 %: 1.383-1.469); his
+        # stature from the reference TRC with body25b's ratio, median 1.664 m; ratio
+        # 1.664 / 1.420 = 1.17 (the anthropometric 1.115 read him 8 cm short).
+        stature_ratio=1.17,
         description="MediaPipe BlazePose 33 landmarks (world landmarks hip-centred, metres)",
     )
 )

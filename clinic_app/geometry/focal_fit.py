@@ -194,3 +194,55 @@ def fit_focal_line(
 def height_for_focal(model: FocalModel, focal_px: np.ndarray | float) -> np.ndarray:
     """The height (m) a focal model gives a focal length: the inverse of f(height)."""
     return (np.asarray(focal_px, dtype=np.float64) - model.intercept) / model.slope
+
+
+def focal_model_from_intrinsics(
+    focal_px_camera: float,
+    body_stature_m: float,
+    *,
+    name: str,
+    camera_id: int | None = None,
+    mu: float = 2.0,
+) -> FocalModel:
+    """The CRMH-p focal model a calibrated camera implies for a backend's body (no samples needed).
+
+    A weak-perspective camera (s, x, y) fitted to a body of stature H_body (the backend's
+    root-relative body, adult-sized whatever the person's size) spans s * alpha / 2 px per metre
+    of that body. The person's real height h at real depth Z spans f_cam * h / Z px in a
+    pinhole camera of focal length f_cam (px), so
+
+        s * alpha / 2 = f_cam * h / (H_body * Z).
+
+    Eq. 2, d = mu f / (s alpha), then gives d = (mu / 2) f H_body Z / (f_cam h), which is Z
+    exactly when
+
+        f(h) = (2 / mu) * (f_cam / H_body) * h        (slope f_cam / H_body for mu = 2, intercept 0).
+
+    focal_px_camera: the camera's focal length in px of the frames that are placed (the mean of
+    fx and fy for square-ish pixels); body_stature_m: H_body, metres, measured with the same
+    stature definition (geometry.stature) as the recorded heights. fit_method is "intrinsics";
+    r2 and sample_count are None (nothing was fitted).
+    """
+    f_cam, h_body = float(focal_px_camera), float(body_stature_m)
+    if not (np.isfinite(f_cam) and f_cam > 0):
+        raise FittingError(
+            f"The camera's focal length must be a positive number of pixels, not {focal_px_camera}."
+        )
+    if not (np.isfinite(h_body) and 0.3 < h_body < 3.0):
+        raise FittingError(
+            f"The body stature of the pose model must be a plausible height in metres, "
+            f"not {body_stature_m}."
+        )
+    if not (np.isfinite(mu) and mu > 0):
+        raise FittingError(f"mu must be a positive number, not {mu}.")
+    return FocalModel(
+        id=None,
+        name=name,
+        slope=(2.0 / float(mu)) * f_cam / h_body,
+        intercept=0.0,
+        r2=None,
+        sample_count=None,
+        fit_method="intrinsics",
+        camera_id=camera_id,
+        fitted_at=dt.datetime.now(dt.UTC),
+    )

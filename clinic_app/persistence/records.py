@@ -276,3 +276,25 @@ def list_focal_models(s: Session) -> list[FocalModel]:
     return [
         convert.focal_model(r) for r in s.scalars(select(m.FocalModelRow).order_by(m.FocalModelRow.id))
     ]
+
+
+def focal_model_by_id(s: Session, model_id: int) -> FocalModel | None:
+    row = s.get(m.FocalModelRow, model_id)
+    return convert.focal_model(row) if row is not None else None
+
+
+def activate_focal_model(s: Session, model_id: int) -> FocalModel | None:
+    """Make a stored model the active one of its camera scope (None if there is no such model)."""
+    row = s.get(m.FocalModelRow, model_id)
+    if row is None:
+        return None
+    scope = (
+        m.FocalModelRow.camera_id.is_(None)
+        if row.camera_id is None
+        else m.FocalModelRow.camera_id == row.camera_id
+    )
+    s.execute(update(m.FocalModelRow).where(scope).values(active=False))
+    row.active = True
+    s.flush()
+    s.refresh(row)
+    return convert.focal_model(row)

@@ -113,9 +113,32 @@ def _heights(db: Database, session: Any) -> dict[str, float | None]:
     return out
 
 
-def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any, dict[str, Any]]:
+def _crmh_p_focal_model(db: Database, recording: Any, camera: Any,
+                        backend: str) -> tuple[Any, str]:
+    """CRMH-p's focal model and where it came from, in this order: the camera's own active
+    model ("camera"); else, for a camera with intrinsics, the model they imply for the backend's
+    body ("intrinsics", not stored; services.focal); else the general active model, the paper's
+    until the clinic fits its own ("general": the camera is uncalibrated)."""
     from clinic_app.domain.errors import NotFound
     from clinic_app.domain.focal import PAPER_FOCAL_MODEL
+    from clinic_app.services import focal, records
+
+    try:
+        model = records.active_focal_model(db, recording.camera_id)
+    except NotFound:
+        model = PAPER_FOCAL_MODEL
+    if camera is not None and model.camera_id == camera.id:
+        return model, "camera"
+    if camera is not None and camera.intrinsics is not None:
+        try:
+            return focal.intrinsics_model(camera, backend, width=recording.width,
+                                          height=recording.height), "intrinsics"
+        except InvalidInput:
+            pass  # a backend of unknown body size: the general model
+    return model, "general"
+
+
+def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any, dict[str, Any]]:
     from clinic_app.geometry.placement import make_placer
     from clinic_app.services import records
 
@@ -125,12 +148,12 @@ def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any,
     focal_model = None
     focal_px = opts.focal_px
     if opts.placement is PlacementMethod.CRMH_P:
-        try:
-            focal_model = records.active_focal_model(db, recording.camera_id)
-        except NotFound:
-            focal_model = PAPER_FOCAL_MODEL  # the paper's fit, until the clinic fits its own
+        focal_model, source = _crmh_p_focal_model(db, recording, camera, opts.backend)
         info["focal_model"] = {"id": focal_model.id, "name": focal_model.name,
-                               "slope": focal_model.slope, "intercept": focal_model.intercept}
+                               "slope": focal_model.slope, "intercept": focal_model.intercept,
+                               "fit_method": focal_model.fit_method, "source": source}
+        if source == "general":
+            info["focal_model"]["camera_calibrated"] = False
     elif opts.placement is PlacementMethod.CRMH and focal_px is None and intrinsics is not None:
         focal_px = 0.5 * (intrinsics.fx + intrinsics.fy)
     if opts.placement is PlacementMethod.CRMH:
