@@ -40,6 +40,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--updates", type=int, default=300, help="3D updates to time (default 300)")
     parser.add_argument("--open3d-timeout", type=float, default=90.0,
                         help="seconds the open3d child process may take (default 90)")
+    parser.add_argument("--runner", choices=["process", "thread", "both"], default="both",
+                        help="where processing runs: a child process, a worker thread, or "
+                             "both one after the other (default both, to compare)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -277,6 +280,7 @@ def run(args: argparse.Namespace) -> int:
         db = open_database(Path(home) / "bench.sqlite3")
         try:
             rid = _prepare_db(db, video)
+            runners = ["process", "thread"] if args.runner == "both" else [args.runner]
             window = MainWindow(db)
             window.extra_processing_options = {"max_frames": args.frames}
             if args.max_long_side:
@@ -285,7 +289,18 @@ def run(args: argparse.Namespace) -> int:
             window.show()
             window.show_page("processing")
             app.processEvents()
-            stall = _stall_while_processing(app, window, rid)
+            stalls = {}
+            for runner in runners:
+                window.settings = window.settings.replace(processing_runner=runner)
+                if stalls:  # a fresh run of the same recording, not a resume of the last one
+                    from clinic_app.persistence.repositories import (
+                        RunRepository,
+                        SkeletonRepository,
+                    )
+
+                    for old in RunRepository(db).runs_for_recording(rid):
+                        SkeletonRepository(db).delete_run(old.id)
+                stalls[runner] = _stall_while_processing(app, window, rid)
             rates = _view_rates(app, window, db, rid, args.updates)
             people = [p for k in range(window.review.frame_count) for p in window.review.people_at(k)[1]]
             sample = people[0] if people else None
@@ -295,27 +310,26 @@ def run(args: argparse.Namespace) -> int:
     o3d = ({"error": "no skeleton to render"} if sample is None else
            _open3d_rate(sample.joints, list(bones_for(sample.convention, len(sample.joints))),
                         args.open3d_timeout))
-    result = {"video": str(video), "platform": os.environ.get("QT_QPA_PLATFORM"), **stall, **rates,
-              "open3d": o3d}
+    result = {"video": str(video), "platform": os.environ.get("QT_QPA_PLATFORM"),
+              "stalls": stalls, **rates, "open3d": o3d}
     qt_rate = rates["qt_free_updates_s"]
     o3d_rate = float(o3d.get("images_s") or 0.0)
     result["chosen_interactive_path"] = "open3d" if o3d_rate > qt_rate else "qt-painter"
     if args.json:
         print(json.dumps(result, indent=2, default=str))
         return 0
-    ok_stall = stall["max_stall_ms"] < TARGET_STALL_MS
     ok_rate = min(qt_rate, rates["scrub_updates_s"]) >= TARGET_UPDATES_S
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"machine: {os.cpu_count()} cores, load average {load:.1f} at the end")
-    print(f"recording: {video.name}, {stall['frames']} frames processed in {stall['wall_s']:.1f} s "
-          f"({stall['pipeline_fps'] or 0:.1f} frames/s), {stall['progress_signals']} progress signals")
-    print(f"event loop while processing ({stall['ticks']} ticks of a 10 ms timer):")
-    print(f"  longest stall      {stall['max_stall_ms']:8.1f} ms   target < {TARGET_STALL_MS:g} ms   "
-          f"{'PASS' if ok_stall else 'FAIL'}")
-    print(f"  99th percentile    {stall['p99_stall_ms']:8.1f} ms")
-    print(f"  median             {stall['median_stall_ms']:8.1f} ms")
-    for late, cpu, where in stall["worst_stalls"]:
-        print(f"    {late:6.0f} ms stall, GUI thread busy {cpu:5.1f} ms; meanwhile {where[:150]}")
+    for runner, st in stalls.items():
+        ok_stall = st["max_stall_ms"] < TARGET_STALL_MS
+        print(f"processing in a {runner}: {video.name}, {st['frames']} frames in {st['wall_s']:.1f} s "
+              f"({st['pipeline_fps'] or 0:.1f} frames/s in the pipeline), {st['progress_signals']} progress signals")
+        print(f"  event loop ({st['ticks']} ticks of a 10 ms timer): longest stall {st['max_stall_ms']:.1f} ms "
+              f"(target < {TARGET_STALL_MS:g} ms: {'PASS' if ok_stall else 'FAIL'}), "
+              f"99th percentile {st['p99_stall_ms']:.1f} ms, median {st['median_stall_ms']:.1f} ms")
+        for late, cpu, where in st["worst_stalls"][:3]:
+            print(f"    {late:6.0f} ms stall, GUI thread busy {cpu:5.1f} ms; meanwhile {where[:140]}")
     print(f"3D view, {rates['people_per_frame']:.1f} people per frame on average:")
     print(f"  Qt free view       {rates['qt_free_updates_s']:8.1f} updates/s")
     print(f"  Qt top view        {rates['qt_top_updates_s']:8.1f} updates/s")

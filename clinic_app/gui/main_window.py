@@ -74,7 +74,8 @@ class MainWindow(QMainWindow):
         self.patients = PatientsController(self.patients_view, db)
         self.sessions = SessionsController(self.sessions_view, db,
                                            default_camera=lambda: self.settings.camera_name)
-        self.processing = ProcessingController(self.processing_view, db, options=self.processing_options)
+        self.processing = ProcessingController(self.processing_view, db, options=self.processing_options,
+                                               runner=lambda: self.settings.processing_runner)
         self.review = ReviewController(self.review_view, db)
         self.calibration = CalibrationController(self.calibration_view, db,
                                                  estimator_factory or self._estimator)

@@ -60,9 +60,12 @@ class ProcessingController(QObject):
     run_finished = Signal(int, object)  # recording id, ProcessingRun
 
     def __init__(self, view: ProcessingView, db: Any, *,
-                 options: Callable[[], dict[str, Any]] | None = None) -> None:
+                 options: Callable[[], dict[str, Any]] | None = None,
+                 runner: Callable[[], str] | None = None) -> None:
         super().__init__(view)
         self.view, self.db = view, db
+        #: () -> "process" (a child process; see gui.process_runner) or "thread"
+        self._runner = runner or (lambda: "process")
         self._options = options or (lambda: {})
         self._names: dict[int, str] = {}
         self.queue = ProcessingQueue(self._process, self._frame_count, self)
@@ -113,6 +116,11 @@ class ProcessingController(QObject):
             kwargs["options"] = make(**packed)
         else:
             kwargs = {k: v for k, v in given.items() if k in accepted}
+        url = getattr(self.db, "url", None)
+        if self._runner() == "process" and isinstance(url, str):
+            from clinic_app.gui.process_runner import process_in_child
+
+            return process_in_child(url, recording_id, kwargs, task)
         return process(self.db, recording_id, task=task, **kwargs)
 
     def _frame_count(self, recording_id: int) -> int:

@@ -63,8 +63,14 @@ class AppSettings:
     camera_name: str = ""
     max_long_side_px: int = 0  # 0 -> process at full resolution
     recent_import_dir: str = ""
+    #: where the GUI runs processing: "process" (a child process, the window never waits for
+    #: the model) or "thread" (a worker thread in the application's own process)
+    processing_runner: str = "process"
 
     def __post_init__(self) -> None:
+        if self.processing_runner not in ("process", "thread"):
+            raise InvalidInput("Processing runs in a 'process' or a 'thread'; the settings file "
+                               f"says {self.processing_runner!r}.")
         if self.max_long_side_px < 0 or 0 < self.max_long_side_px < 160:
             raise InvalidInput(
                 "The processing size must be 0 (full resolution) or at least 160 pixels."

@@ -43,6 +43,13 @@ def test_settings_newer_or_broken_file(_private_app_home):
     assert (_private_app_home / "settings.json.broken").is_file()
 
 
+def test_unknown_processing_runner_is_refused(_private_app_home):
+    (_private_app_home / "settings.json").write_text(json.dumps(
+        {"schema_version": st.SCHEMA_VERSION, "processing_runner": "gpu"}))
+    with pytest.raises(InvalidInput, match="'process' or a 'thread'"):
+        st.load_settings()
+
+
 def test_suit_colour_out_of_range_is_refused():
     with pytest.raises(InvalidInput, match="outside hue"):
         st.SuitColour((200, 0, 0), (210, 255, 255))

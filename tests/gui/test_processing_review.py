@@ -280,3 +280,38 @@ def test_two_queued_recordings_run_one_after_another(window, qtbot, database):
     assert order == [(rec1.id, RunStatus.DONE, 15), (rec2.id, RunStatus.DONE, 15)]
     assert started == [(rec1.id, []), (rec2.id, [])]  # the first started at once, alone
     assert window.processing_view.history.count() == 2
+
+
+def test_a_crash_of_the_model_process_is_shown_and_the_run_resumes(window, qtbot, database):
+    """Native model code that dies takes only the child process with it (kill -9 here)."""
+    import multiprocessing
+    import os
+    import signal
+
+    from clinic_app.gui import errors
+    from clinic_app.persistence.repositories import RunRepository
+
+    assert window.settings.processing_runner == "process"
+    video = shared_file("pose2sim/multi_cam01.mp4")
+    rec = _prepare(window, video)
+    options = _resume_options()
+    window.extra_processing_options = options
+    q = window.processing.queue
+    seen = []
+    q.job_progress.connect(seen.append)
+    failed = []
+    q.job_failed.connect(lambda rid, exc: failed.append(exc))
+    before = len(errors.last_shown)
+    window.processing.enqueue(rec.id)
+    qtbot.waitUntil(lambda: len(seen) >= 2, timeout=120_000)
+    (child,) = [c for c in multiprocessing.active_children() if c.name.startswith("clinic-process-")]
+    os.kill(child.pid, signal.SIGKILL)
+    qtbot.waitUntil(lambda: bool(failed), timeout=60_000)
+    qtbot.waitUntil(lambda: not q.is_busy(), timeout=30_000)
+    assert "ended with exit code -9" in failed[0].user_message
+    assert "stopped unexpectedly" in errors.last_shown[before][0]
+    (run,) = RunRepository(database).runs_for_recording(rec.id)
+    assert run.status is RunStatus.RUNNING  # what a crash leaves; the next start resumes it
+    with qtbot.waitSignal(q.job_succeeded, timeout=120_000) as done:
+        assert window.processing.resume_interrupted() == [rec.id]
+    assert done.args[1].id == run.id and done.args[1].frames_done == options["max_frames"]
