@@ -263,7 +263,13 @@ def test_closing_mid_run_or_a_crash_leaves_a_run_the_next_start_resumes(window, 
     again.processing.queue.wait()
 
 
-def test_two_queued_recordings_run_one_after_another(window, qtbot, database):
+def test_two_queued_recordings_run_one_after_another(window, qtbot, database, monkeypatch):
+    """Here on a worker thread in this process (Settings' other processing runner)."""
+    from clinic_app.gui import process_runner
+
+    children = []
+    monkeypatch.setattr(process_runner, "process_in_child", lambda *a: children.append(a))
+    window.settings = window.settings.replace(processing_runner="thread")
     first = shared_file("pose2sim/multi_cam01.mp4")
     second = shared_file("pose2sim/single_cam01.mp4")
     rec1 = _prepare(window, first)
@@ -280,6 +286,7 @@ def test_two_queued_recordings_run_one_after_another(window, qtbot, database):
     assert order == [(rec1.id, RunStatus.DONE, 15), (rec2.id, RunStatus.DONE, 15)]
     assert started == [(rec1.id, []), (rec2.id, [])]  # the first started at once, alone
     assert window.processing_view.history.count() == 2
+    assert children == []  # the thread runner never started a child process
 
 
 def test_a_crash_of_the_model_process_is_shown_and_the_run_resumes(window, qtbot, database):
