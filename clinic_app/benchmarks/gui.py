@@ -148,6 +148,11 @@ def _stall_while_processing(app: Any, window: Any, recording_id: int) -> dict[st
         "p99_stall_ms": _percentile(late, 99), "median_stall_ms": _percentile(late, 50),
         "run_id": run.id,
         "worst_stalls": sorted(probe.explained, reverse=True)[:5],
+        "stalls_over_target": sum(1 for x in late if x >= TARGET_STALL_MS),
+        # over the target with the GUI thread itself busy for most of it: the application's own
+        # doing; the others are the thread waiting for a core or for the interpreter lock
+        "stalls_over_target_gui_busy": sum(1 for lt, cpu, _w in probe.explained
+                                           if lt >= TARGET_STALL_MS and cpu >= lt / 2),
     }
 
 
@@ -328,6 +333,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"  event loop ({st['ticks']} ticks of a 10 ms timer): longest stall {st['max_stall_ms']:.1f} ms "
               f"(target < {TARGET_STALL_MS:g} ms: {'PASS' if ok_stall else 'FAIL'}), "
               f"99th percentile {st['p99_stall_ms']:.1f} ms, median {st['median_stall_ms']:.1f} ms")
+        print(f"    {st['stalls_over_target']} stalls of {TARGET_STALL_MS:g} ms or more; in "
+              f"{st['stalls_over_target_gui_busy']} of them the GUI thread itself was busy")
         for late, cpu, where in st["worst_stalls"][:3]:
             print(f"    {late:6.0f} ms stall, GUI thread busy {cpu:5.1f} ms; meanwhile {where[:140]}")
     print(f"3D view, {rates['people_per_frame']:.1f} people per frame on average:")
