@@ -14,6 +14,10 @@ def window(qtbot, database):
     from clinic_app.gui.main_window import MainWindow
 
     w = MainWindow(database)
+    if not database.is_sqlite:
+        # the PostgreSQL test database lives in a per-test schema set by connect arguments,
+        # which a child process opening the URL would not see: process on a thread there
+        w.settings = w.settings.replace(processing_runner="thread")
     qtbot.addWidget(w)
     w.resize(1280, 820)
     w.show()
