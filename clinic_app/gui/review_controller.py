@@ -111,13 +111,16 @@ class ReviewController(QObject):
     def _update_coverage(self) -> None:
         child = np.zeros(self.frame_count, bool)
         therapist = np.zeros(self.frame_count, bool)
+        undecided = np.zeros(self.frame_count, bool)
         for s in self.series:
             frames = s.frames[s.valid].astype(np.int64)
             if s.role == "child":
                 child[frames] = True
             elif s.role == "therapist":
                 therapist[frames] = True
-        self.view.timeline.set_coverage(child, therapist)
+            else:
+                undecided[frames] = True
+        self.view.timeline.set_coverage(child, therapist, undecided)
 
     # --- frames -----------------------------------------------------------------------------
     def people_at(self, frame: int) -> tuple[list[Overlay2D], list[PersonPose3D]]:

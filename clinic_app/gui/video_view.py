@@ -103,8 +103,12 @@ class VideoView(QWidget):
             painter.setPen(QPen(colour, 1, Qt.PenStyle.DashLine))
             painter.setBrush(Qt.BrushStyle.NoBrush)
             painter.drawRect(QRectF(QPointF(*box[0]), QPointF(*box[1])))
-            painter.drawText(QPointF(box[0][0] + 3, box[0][1] + 14),
-                             f"{ROLE_LABELS.get(ov.role, ov.role)} (track {ov.track_id})")
+            label = f"{ROLE_LABELS.get(ov.role, ov.role)} (track {ov.track_id})"
+            metrics = painter.fontMetrics()
+            tag = QRectF(box[0][0], box[0][1], metrics.horizontalAdvance(label) + 8, metrics.height() + 4)
+            painter.fillRect(tag, QColor(0, 0, 0, 160))  # readable over any picture
+            painter.setPen(QPen(colour.lighter(130), 1))
+            painter.drawText(tag, Qt.AlignmentFlag.AlignCenter, label)
         painter.end()
 
     def track_at(self, pos: QPointF) -> int | None:
@@ -133,13 +137,18 @@ class TimelineView(QWidget):
         super().__init__(parent)
         self._child = np.zeros(0, bool)
         self._therapist = np.zeros(0, bool)
+        self._undecided = np.zeros(0, bool)
         self._current = 0
         self.setFixedHeight(34)
-        self.setToolTip("Orange: only the child; blue: only the therapist; green: both; "
-                        "empty: no one reconstructed. Click to go to that moment.")
+        self.setToolTip("Orange: only the child; blue: only the therapist; green: both; grey: "
+                        "someone whose role is not decided yet; empty: no one reconstructed. "
+                        "Click to go to that moment.")
 
-    def set_coverage(self, child: np.ndarray, therapist: np.ndarray) -> None:
+    def set_coverage(self, child: np.ndarray, therapist: np.ndarray,
+                     undecided: np.ndarray | None = None) -> None:
         self._child, self._therapist = np.asarray(child, bool), np.asarray(therapist, bool)
+        self._undecided = (np.zeros_like(self._child) if undecided is None
+                           else np.asarray(undecided, bool))
         self.update()
 
     def set_current(self, frame: int) -> None:
@@ -150,8 +159,10 @@ class TimelineView(QWidget):
         return len(self._child)
 
     def coverage_codes(self) -> np.ndarray:
-        """Per frame: 0 none, 1 child only, 2 therapist only, 3 both."""
-        return self._child.astype(int) + 2 * self._therapist.astype(int)
+        """Per frame: 0 none, 1 child only, 2 therapist only, 3 both, 4 only undecided people."""
+        codes = self._child.astype(int) + 2 * self._therapist.astype(int)
+        codes[(codes == 0) & self._undecided] = 4
+        return codes
 
     def paintEvent(self, event) -> None:  # noqa: N802
         painter = QPainter(self)
@@ -159,7 +170,8 @@ class TimelineView(QWidget):
         n = self.frame_count()
         if n:
             codes = self.coverage_codes()
-            colours = {1: role_colour("child"), 2: role_colour("therapist"), 3: self.BOTH}
+            colours = {1: role_colour("child"), 2: role_colour("therapist"), 3: self.BOTH,
+                       4: role_colour("unknown")}
             w = self.width() / n
             # draw runs of equal code, not one rectangle per frame
             change = np.flatnonzero(np.diff(codes)) + 1

@@ -52,15 +52,20 @@ def _prepare(window, video):
 
 
 def _expected_codes(series, n):
-    """Per frame: 1 child only, 2 therapist only, 3 both, 0 none (from the series' own roles)."""
-    child, therapist = np.zeros(n, bool), np.zeros(n, bool)
+    """Per frame: 1 child only, 2 therapist only, 3 both, 4 only people with no role yet, 0 none
+    (from the series' own roles)."""
+    child, therapist, other = np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, bool)
     for s in series:
         f = s.frames[s.valid]
         if s.role == "child":
             child[f] = True
         elif s.role == "therapist":
             therapist[f] = True
-    return child.astype(int) + 2 * therapist.astype(int)
+        else:
+            other[f] = True
+    codes = child.astype(int) + 2 * therapist.astype(int)
+    codes[(codes == 0) & other] = 4
+    return codes
 
 
 def _series(db, run_id):
