@@ -45,6 +45,12 @@ class DatabaseError(ClinicError):
     """The database cannot be opened, upgraded or written."""
 
 
+class NotADatabase(DatabaseError):
+    """The file chosen as the clinic database is something else (a document, a video...)."""
+
+    exit_code = 2
+
+
 class DatabaseTooNew(DatabaseError):
     """The database was written by a newer clinic_app than this one."""
 

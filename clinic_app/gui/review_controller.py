@@ -1,7 +1,10 @@
 """Review logic: which frame, which skeletons, playback, and role corrections.
 
 The controller is handed the database; series come from the skeleton repository, a role
-correction is stored as the manual override of that track (it wins over suit and geometry).
+correction is stored as the manual override of that track (it wins over suit and geometry),
+and the run's people are then placed again with the heights of their corrected roles in the
+background (services.replacement: a new run derived from the shown one), which the review
+switches to when it is ready.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ log = logging.getLogger(__name__)
 class ReviewController(QObject):
     frame_shown = Signal(int)
     role_changed = Signal(int, str)  # track id, role
+    placement_updated = Signal(int)  # the run that holds the corrected placement
 
     def __init__(self, view: ReviewView, db: Any | None) -> None:
         super().__init__(view)
@@ -222,6 +226,29 @@ class ReviewController(QObject):
         self._update_coverage()
         self.show_frame(self.current)
         self.role_changed.emit(track_id, role)
+        self._replace_in_background()
+
+    def _replace_in_background(self) -> None:
+        """Place the run's people again with their corrected roles' heights (off the GUI
+        thread); the review then shows the new run."""
+        if self.db is None or self.run_id is None:
+            return
+        from clinic_app.gui.worker import run_task
+        from clinic_app.services.replacement import replace_with_roles
+
+        db, run_id = self.db, self.run_id
+
+        def done(run: Any) -> None:
+            if self.run_id != run_id:  # the user moved on to another recording meanwhile
+                return
+            self.run_id = int(run.id)
+            self.reload()
+            self.placement_updated.emit(int(run.id))
+
+        self._replace_task = run_task(lambda task: replace_with_roles(db, run_id, task=task),
+                                      on_success=done,
+                                      on_failure=lambda exc: show_error(self.view, exc),
+                                      name="re-place after role correction")
 
     def save_picture(self, path: str | None = None) -> str | None:
         """The review page as it is now (frame, skeletons, both 3D views) as a PNG file."""

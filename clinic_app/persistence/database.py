@@ -19,7 +19,7 @@ from sqlalchemy import Engine, create_engine, event, make_url
 from sqlalchemy.exc import ArgumentError, OperationalError, SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
-from clinic_app.domain.errors import DatabaseError
+from clinic_app.domain.errors import DatabaseError, NotADatabase
 
 log = logging.getLogger(__name__)
 
@@ -176,6 +176,13 @@ def open_database(
         raise DatabaseError(
             f"The database {db.display_url} cannot be opened; check that the file or server is "
             "reachable and that you may write to it.",
+            details=str(exc),
+        ) from exc
+    except SQLAlchemyError as exc:  # e.g. "file is not a database"
+        engine.dispose()
+        raise NotADatabase(
+            f"{db.display_url} is not a clinic database this application can read; choose "
+            "the clinic database file, or a new file name to start an empty one.",
             details=str(exc),
         ) from exc
     except BaseException:

@@ -140,6 +140,14 @@ def test_restore_refuses_a_file_that_is_not_a_backup(cli, tmp_path):
     assert [p["code"] for p in run_json(cli, "patients", "list")] == ["C1"]
 
 
+def test_a_file_that_is_not_a_database_is_refused_with_a_sentence(cli, tmp_path):
+    junk = tmp_path / "notes.txt"
+    junk.write_text("these are notes of a meeting, not a database " * 5)
+    code, _, err = cli("--db", str(junk), "patients", "list")
+    assert code == 2 and "is not a clinic database" in err
+    assert junk.read_text().startswith("these are notes")
+
+
 def test_update_archive_correct_delete(cli):
     cli("patients", "add", "C1", "--role", "child")
     updated = run_json(cli, "patients", "update", "C1", "--sex", "male", "--notes", "shy")[0]

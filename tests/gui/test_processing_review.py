@@ -74,6 +74,10 @@ def _series(db, run_id):
     return sorted(SkeletonRepository(db).load_run_series(run_id), key=lambda s: s.track_id)
 
 
+def _median_hip_depth(series) -> float:
+    return float(np.median(series.joints_3d[series.valid][:, [23, 24], 2]))
+
+
 def test_process_in_worker_then_review_and_correct_role(window, qtbot, database, tmp_path):
     video = shared_file("pose2sim/multi_cam01.mp4")
     rec = _prepare(window, video)
@@ -145,8 +149,10 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database,
     menus = [w for w in QApplication.topLevelWidgets() if isinstance(w, QMenu) and w.isVisible()]
     assert len(menus) == 1
     (choice,) = [a for a in menus[0].actions() if other in a.text()]
-    choice.trigger()
-    menus[0].close()
+    before_z = _median_hip_depth(target_series)
+    with qtbot.waitSignal(review.placement_updated, timeout=60_000) as replaced:
+        choice.trigger()
+        menus[0].close()
     from clinic_app.persistence.repositories import SkeletonRepository
 
     codes = window.review_view.timeline.coverage_codes()
@@ -156,6 +162,17 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database,
     assert info[target.track_id].manual_role == other and info[target.track_id].role == other
     review.reload()
     assert {s.track_id: s.role for s in review.series}[target.track_id] == other
+    # ... and the person is placed again with the corrected role's height, as a new run
+    (new_run_id,) = replaced.args
+    assert new_run_id != run.id and review.run_id == new_run_id
+    after = next(s for s in review.series if s.track_id == target.track_id)
+    from clinic_app.pose.blazepose import BODY_STATURE_M
+
+    heights = run.parameters["heights_m"]  # an unknown role was placed at the body's stature
+    old_height = heights.get(target.role) or BODY_STATURE_M
+    assert abs(heights[other] - old_height) > 0.1
+    taller = heights[other] > old_height
+    assert (_median_hip_depth(after) > before_z) == taller  # eq. 2: d grows with f(height)
 
     # the child's page exports the report of the processed session
     window.patients.select("C017")
