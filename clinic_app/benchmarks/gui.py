@@ -111,6 +111,7 @@ def _percentile(values: list[float], q: float) -> float:
 
 
 def _prepare_db(db: Any, video: Path) -> int:
+    from clinic_app.domain.ids import stored_id
     from clinic_app.services import records
 
     records.register_patient(db, "BENCH-C", "child")
@@ -118,7 +119,8 @@ def _prepare_db(db: Any, video: Path) -> int:
     records.register_patient(db, "BENCH-T", "therapist")
     records.add_height(db, "BENCH-T", dt.date(2026, 1, 1), 1.72)
     session = records.create_session(db, "BENCH-C", "BENCH-T", dt.date(2026, 1, 2))
-    return records.import_recording(db, session.id, video).id
+    recording = records.import_recording(db, stored_id(session.id, "session"), video)
+    return stored_id(recording.id, "recording")
 
 
 def _stall_while_processing(app: Any, window: Any, recording_id: int) -> dict[str, Any]:
@@ -294,17 +296,18 @@ def run(args: argparse.Namespace) -> int:
             window.show()
             window.show_page("processing")
             app.processEvents()
-            stalls = {}
+            stalls: dict[str, dict[str, Any]] = {}
             for runner in runners:
                 window.settings = window.settings.replace(processing_runner=runner)
                 if stalls:  # a fresh run of the same recording, not a resume of the last one
+                    from clinic_app.domain.ids import stored_id
                     from clinic_app.persistence.repositories import (
                         RunRepository,
                         SkeletonRepository,
                     )
 
                     for old in RunRepository(db).runs_for_recording(rid):
-                        SkeletonRepository(db).delete_run(old.id)
+                        SkeletonRepository(db).delete_run(stored_id(old.id, "run"))
                 stalls[runner] = _stall_while_processing(app, window, rid)
             rates = _view_rates(app, window, db, rid, args.updates)
             people = [p for k in range(window.review.frame_count) for p in window.review.people_at(k)[1]]

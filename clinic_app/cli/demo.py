@@ -51,6 +51,7 @@ def _has_screen() -> bool:
 
 def run(args: argparse.Namespace) -> int:
     from clinic_app.domain.errors import DuplicateError, NotFound, RecordingError
+    from clinic_app.domain.ids import stored_id
     from clinic_app.domain.patients import Role
     from clinic_app.domain.task import TaskContext
     from clinic_app.io.video import sha256_of
@@ -85,7 +86,8 @@ def run(args: argparse.Namespace) -> int:
         session = records.create_session(db, CHILD_CODE, THERAPIST_CODE, today,
                                          activity="imitation game (demo)")
         try:
-            recording = records.import_recording(db, session.id, video, camera_name=camera)
+            recording = records.import_recording(db, stored_id(session.id, "session"), video,
+                                                 camera_name=camera)
         except DuplicateError:  # imported meanwhile by another process
             recording = next(r for r in records.list_recordings(db) if r.sha256 == digest)
         print(f"Imported {video.name}: {recording.frame_count} frames, "
@@ -99,7 +101,8 @@ def run(args: argparse.Namespace) -> int:
             last[0] = pct
             print(f"\r  processing {pct:3d}%  {message}", end="", file=sys.stderr, flush=True)
 
-    run_ = process_recording(db, recording.id, task=TaskContext(on_progress=show))
+    run_ = process_recording(db, stored_id(recording.id, "recording"),
+                             task=TaskContext(on_progress=show))
     print(file=sys.stderr)
     print(f"Run {run_.id}: {run_.status.value}, {run_.frames_done} frames, "
           f"{(run_.fps_measured or 0):.1f} fps, placement {run_.placement.value}")

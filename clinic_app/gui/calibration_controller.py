@@ -142,12 +142,14 @@ class CalibrationController(QObject):
         for i, p in enumerate(people):
             x0, y0, x1, y1 = (float(a) for a in p.box_xyxy)
             v.person.addItem(f"person {i + 1}: box {x1 - x0:.0f}\u00d7{y1 - y0:.0f} px", i)
-        try:
-            frames = VideoFrames(self.video_path)
-            image = frames.frame(self.frame_index)
-            frames.close()
-        except ClinicError:
-            image = None
+        image = None
+        if self.video_path is not None:
+            try:
+                frames = VideoFrames(self.video_path)
+                image = frames.frame(self.frame_index)
+                frames.close()
+            except ClinicError:
+                image = None
         v.picture.set_frame(image, [Overlay2D(i, "unknown", p.convention, p.keypoints_2d, np.asarray(p.box_xyxy))
                                     for i, p in enumerate(people)])
         v.sample_status.setText(f"{len(people)} people found in frame {self.frame_index}." if people

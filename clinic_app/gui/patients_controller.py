@@ -15,7 +15,8 @@ from typing import Any
 from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QFileDialog, QListWidgetItem, QMessageBox, QTableWidgetItem
 
-from clinic_app.domain.errors import ClinicError, ReportError
+from clinic_app.domain.errors import ClinicError, InvalidInput, ReportError
+from clinic_app.domain.ids import stored_id
 from clinic_app.domain.patients import HeightRecord, Patient
 from clinic_app.gui.errors import show_error
 from clinic_app.gui.patients_view import HeightDialog, PatientDialog, PatientsView
@@ -208,6 +209,8 @@ class PatientsController(QObject):
         from clinic_app.domain.patients import HeightSource
         from clinic_app.services import records
 
+        if self.current is None:
+            raise InvalidInput("Choose a person first; a height belongs to a person.")
         rec = records.add_height(self.db, self.current.code, measured_on, float(height_m),
                                  source=HeightSource(source))
         self._load_heights()
@@ -279,7 +282,7 @@ class PatientsController(QObject):
                    "Sessions processed with it keep their results."):
             return False
         try:
-            records.delete_height(self.db, rec.id)
+            records.delete_height(self.db, stored_id(rec.id, "height"))
         except Exception as exc:  # noqa: BLE001
             show_error(self.view, exc)
             return False

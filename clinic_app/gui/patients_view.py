@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime as dt
+from typing import cast
 
 from PySide6.QtCore import QDate, QPointF, Qt
 from PySide6.QtGui import QColor, QPainter, QPen
@@ -140,7 +141,7 @@ class HeightDialog(QDialog):
         form.addRow(self.buttons)
 
     def measured_on(self) -> dt.date:
-        return self.date.date().toPython()
+        return cast(dt.date, self.date.date().toPython())
 
 
 class PatientsView(QWidget):

@@ -16,6 +16,7 @@ from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QListWidgetItem
 
 from clinic_app.domain.errors import ClinicError
+from clinic_app.domain.ids import stored_id
 from clinic_app.domain.processing import RunStatus
 from clinic_app.domain.task import TaskContext
 from clinic_app.gui.errors import show_error
@@ -148,13 +149,14 @@ class ProcessingController(QObject):
         repo = RunRepository(self.db)
         out = []
         for rec in records.list_recordings(self.db):
-            runs = repo.runs_for_recording(rec.id)
+            rec_id = stored_id(rec.id, "recording")
+            runs = repo.runs_for_recording(rec_id)
             if not runs:
                 continue
             latest = max(runs, key=lambda r: r.id or 0)
-            busy = rec.id == self.queue.current() or rec.id in self.queue.pending()
+            busy = rec_id == self.queue.current() or rec_id in self.queue.pending()
             if latest.status in (RunStatus.CANCELLED, RunStatus.RUNNING, RunStatus.PENDING) and not busy:
-                out.append(rec.id)
+                out.append(rec_id)
         return out
 
     def resume_interrupted(self) -> list[int]:

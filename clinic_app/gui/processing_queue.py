@@ -124,7 +124,7 @@ class ProcessingQueue(QObject):
         self._t0 = time.monotonic()
         self._f0 = None
         self._fmax = 0.0
-        handle = TaskHandle(lambda task, rid=rid: self._process(rid, task), name=f"process-{rid}",
+        handle = TaskHandle(lambda task: self._process(rid, task), name=f"process-{rid}",
                             nice=self.worker_nice)
         handle.progress.connect(self._on_progress)
         handle.succeeded.connect(lambda run, rid=rid: self.job_succeeded.emit(rid, run))

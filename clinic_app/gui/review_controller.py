@@ -18,7 +18,8 @@ from PySide6.QtCore import QObject, QPointF, QTimer, Signal, Slot
 from PySide6.QtGui import QImage
 from PySide6.QtWidgets import QMenu
 
-from clinic_app.domain.errors import NotFound, RecordingError
+from clinic_app.domain.errors import InvalidInput, NotFound, RecordingError
+from clinic_app.domain.ids import stored_id
 from clinic_app.domain.sessions import SessionRecording
 from clinic_app.domain.skeleton import SkeletonSeries
 from clinic_app.gui.errors import show_error
@@ -64,16 +65,19 @@ class ReviewController(QObject):
         """Show the recording's latest finished run (or `run_id`)."""
         from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
 
+        db = self.db
+        if db is None:
+            raise InvalidInput("Open a clinic database first; recordings are reviewed from it.")
         if run_id is None:
-            run = RunRepository(self.db).latest_done_run(recording.id)
+            run = RunRepository(db).latest_done_run(stored_id(recording.id, "recording"))
             if run is None:
                 raise NotFound(
                     f"The recording {recording.file_path} has not been processed yet; "
                     "process it on the Processing page first."
                 )
-            run_id = run.id
+            run_id = stored_id(run.id, "run")
         filtered = self.view.filtered_box.isChecked()
-        series = SkeletonRepository(self.db).load_run_series(run_id, filtered=filtered)
+        series = SkeletonRepository(db).load_run_series(run_id, filtered=filtered)
         self.show_series(recording, run_id, list(series))
 
     def reload(self) -> None:

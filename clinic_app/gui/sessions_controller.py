@@ -10,13 +10,14 @@ from __future__ import annotations
 import datetime as dt
 import logging
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QPixmap
 from PySide6.QtWidgets import QFileDialog, QTableWidgetItem
 
 from clinic_app.domain.errors import ClinicError, InvalidInput
+from clinic_app.domain.ids import stored_id
 from clinic_app.domain.sessions import SessionRecording, TherapySession
 from clinic_app.gui.errors import show_error
 from clinic_app.gui.sessions_view import ImportPreviewDialog, SessionDialog, SessionsView
@@ -62,7 +63,7 @@ class SessionsController(QObject):
         except Exception as exc:  # noqa: BLE001
             show_error(v, exc)
             return
-        self._patient_codes = {p.id: p.code for p in everyone}
+        self._patient_codes = {p.id: p.code for p in everyone if p.id is not None}
         v.child.blockSignals(True)
         v.child.clear()
         for p in everyone:
@@ -89,13 +90,15 @@ class SessionsController(QObject):
 
         v = self.view
         code = self.child_code()
-        keep = self.selected_session().id if self.selected_session() else None
+        selected = self.selected_session()
+        keep = selected.id if selected else None
         self._sessions = list(records.list_sessions(self.db, child_code=code)) if code else []
         v.sessions.blockSignals(True)
         v.sessions.setRowCount(len(self._sessions))
         for row, s in enumerate(self._sessions):
             state = self._session_state(s)
-            cells = (s.session_date.isoformat(), self._patient_codes.get(s.therapist_id, ""), s.activity, state)
+            therapist = self._patient_codes.get(s.therapist_id, "") if s.therapist_id is not None else ""
+            cells = (s.session_date.isoformat(), therapist, s.activity, state)
             for col, text in enumerate(cells):
                 v.sessions.setItem(row, col, QTableWidgetItem(text))
             if s.id == keep:
@@ -111,7 +114,7 @@ class SessionsController(QObject):
         recs = records.list_recordings(self.db, session_id=s.id)
         if not recs:
             return "no recording"
-        states = [self.recording_state(r.id) for r in recs]
+        states = [self.recording_state(stored_id(r.id, "recording")) for r in recs]
         done = sum(st == "done" for st in states)
         return f"{done} of {len(recs)} processed"
 
@@ -165,7 +168,7 @@ class SessionsController(QObject):
 
     def _accept_session(self, d: SessionDialog) -> None:
         try:
-            self.create_session(d.therapist.currentData(), d.date.date().toPython(),
+            self.create_session(d.therapist.currentData(), cast(dt.date, d.date.date().toPython()),
                                 d.activity.text().strip(), d.notes.toPlainText())
         except ClinicError as exc:
             d.error.setText(exc.user_message)
@@ -185,7 +188,8 @@ class SessionsController(QObject):
         v.recordings.setRowCount(len(self._recordings))
         for row, r in enumerate(self._recordings):
             cells = (Path(r.file_path).name, str(r.frame_count), f"{r.fps:.1f}",
-                     f"{r.width}\u00d7{r.height}", self.recording_state(r.id))
+                     f"{r.width}\u00d7{r.height}",
+                     self.recording_state(stored_id(r.id, "recording")))
             for col, text in enumerate(cells):
                 item = QTableWidgetItem(text)
                 item.setToolTip(r.file_path)
@@ -255,7 +259,8 @@ class SessionsController(QObject):
         s = self.selected_session()
         if s is None:
             raise InvalidInput("Select or create a session first; a recording belongs to a session.")
-        rec = records.import_recording(self.db, s.id, path, camera_name=camera_name)
+        rec = records.import_recording(self.db, stored_id(s.id, "session"), path,
+                                       camera_name=camera_name)
         self.load_sessions()
         self.recording_imported.emit(rec)
         return rec

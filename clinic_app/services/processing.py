@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from clinic_app.domain.errors import Cancelled, ClinicError, InvalidInput, RecordingError
+from clinic_app.domain.ids import stored_id
 from clinic_app.domain.patients import Role
 from clinic_app.domain.processing import PlacementMethod, ProcessingRun, RunStatus
 from clinic_app.domain.task import TaskContext
@@ -236,12 +237,12 @@ def process_recording(
             finished = _finished_run(runs, recording, opts, params)
             if finished is not None:
                 return finished
-        rec_id = _stored_id(recording.id)
+        rec_id = stored_id(recording.id)
         run = runs.find_resumable_run(rec_id, opts.backend, opts.placement, params)
         if run is None:
             run = runs.create_run(rec_id, opts.backend, str(estimator.version),
                                   opts.placement, params)
-        run_id = _stored_id(run.id)
+        run_id = stored_id(run.id)
         ctx.manual = _manual_roles(db, run_id)
         run = runs.set_status(run_id, RunStatus.RUNNING)
         pipeline = Pipeline(db, run, ctx, opts, estimator, task, timings, chunk_frames)
@@ -278,13 +279,6 @@ def process_recording(
         return run
     finally:
         estimator.close()
-
-
-def _stored_id(value: int | None) -> int:
-    """The id of something read from the database (never None there)."""
-    if value is None:
-        raise InvalidInput("This record has not been saved yet.")
-    return int(value)
 
 
 def _finished_run(runs: Any, recording: Any, opts: ProcessingOptions,
@@ -349,7 +343,7 @@ def process_session(
     if not recs:
         raise InvalidInput(f"Session {session_id} has no recordings; import one first.")
     for k, rec in enumerate(recs):
-        rec_id = _stored_id(rec.id)
+        rec_id = stored_id(rec.id)
         sub = None
         if task is not None:
 

@@ -24,6 +24,7 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.focal import FocalModel
+from clinic_app.domain.ids import stored_id
 from clinic_app.domain.processing import ProcessingRun, RunStatus
 from clinic_app.domain.sessions import CameraIntrinsics
 from clinic_app.domain.skeleton import PersonFrame, SkeletonSeries, TrackChunk
@@ -153,9 +154,9 @@ def replace_with_roles(db: Database, run_id: int, *,
         "replaced_from": int(run_id),
         "roles": {str(t): r for t, (r, _) in sorted(roles.items())},
     }
-    new = runs.create_run(int(recording.id), run.backend, run.backend_version, run.placement,
-                          derived)
-    new_id = int(new.id)  # type: ignore[arg-type]
+    new = runs.create_run(stored_id(recording.id, "recording"), run.backend, run.backend_version,
+                          run.placement, derived)
+    new_id = stored_id(new.id, "run")
     runs.set_status(new_id, RunStatus.RUNNING)
     last = max((int(s.frames[-1]) + 1 for s in placed if len(s)), default=0)
     total = max(int(run.frames_done), last)
