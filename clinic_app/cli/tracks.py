@@ -29,6 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     role.add_argument("run_id", metavar="RUN_ID")
     role.add_argument("track_id", metavar="TRACK_ID")
     role.add_argument("role", choices=ROLE_CHOICES)
+    role.add_argument("--no-replace", action="store_true",
+                      help="only store the role; do not place the run's people again with the "
+                      "corrected heights")
     add_json(role)
     role.set_defaults(handler=_set_role)
 
@@ -71,4 +74,24 @@ def _set_role(args: argparse.Namespace) -> int:
     else:
         what = f"set to {role} by hand" if role else "back to automatic"
         print(f"Run {run_id}, track {track_id}: role {what} (now {track.role}).")
+    if not args.no_replace:
+        _replace(args, run_id)
     return 0
+
+
+def _replace(args: argparse.Namespace, run_id: int) -> None:
+    """A finished run's people placed again with their roles' heights (a new derived run)."""
+    import sys
+
+    from clinic_app.domain.processing import RunStatus
+    from clinic_app.persistence.runs import RunRepository
+    from clinic_app.services.replacement import replace_with_roles
+
+    db = open_db(args)
+    if RunRepository(db).get_run(run_id).status is not RunStatus.DONE:
+        print(f"Run {run_id} is not finished; the role is used when it is resumed.",
+              file=sys.stderr)
+        return
+    new = replace_with_roles(db, run_id)
+    print(f"The people of run {run_id} are placed again with their roles' heights as run "
+          f"{new.id}; reports and review use it.", file=sys.stderr)

@@ -222,8 +222,13 @@ def test_tracks_of_a_processed_run_and_the_intrinsics_focal_model(cli):
     first = tracks[0]["track_id"]
     code, out, _ = cli("tracks", "list", str(run["id"]))
     assert code == 0 and out.split()[:4] == ["track", "role", "cue", "frames"]
-    code, out, _ = cli("tracks", "set-role", str(run["id"]), str(first), "child")
+    code, out, err = cli("tracks", "set-role", str(run["id"]), str(first), "child")
     assert code == 0 and "role set to child by hand" in out
+    # the people are placed again with the corrected heights, as a new run derived from it
+    derived = int(err.split(" as run ")[1].split(";")[0])
+    assert derived != run["id"]
+    moved = {t["track_id"]: t for t in run_json(cli, "tracks", "list", str(derived))}
+    assert moved[first]["role"] == "child" and moved[first]["manual_role"] == "child"
     after = {t["track_id"]: t for t in run_json(cli, "tracks", "list", str(run["id"]))}
     assert after[first]["role"] == "child" and after[first]["manual_role"] == "child"
     history = run_json(cli, "patients", "history", "C1")

@@ -297,6 +297,5 @@ def test_unreadable_database_says_so_and_exits(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "clinic_app", "--db", str(bad), "gui", "--quit-after", "0.3"],
                           capture_output=True, text=True, timeout=120, env=env)
     assert proc.returncode != 0
-    assert "Error: Something unexpected went wrong" in proc.stderr
-    assert "clinic_app.log" in proc.stderr  # where the details are
+    assert "is not a clinic database this application can read" in proc.stderr
     assert bad.read_bytes() == b"this is not SQLite" * 100  # nothing written over it
