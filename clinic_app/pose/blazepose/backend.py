@@ -112,7 +112,8 @@ class BlazePoseEstimator:
             files["pose_detection.tflite"], num_threads=num_threads, min_score=min_detection_score
         )
         self.landmarks = LandmarkModel(
-            files["pose_landmark_full.tflite"], num_threads=num_threads, refine=refine_with_heatmap
+            files["pose_landmark_full.tflite"], num_threads=num_threads,
+            refine=refine_with_heatmap, segmentation=with_segmentation,
         )
         self.detect_interval = int(detect_interval)
         self.tile_interval = int(tile_interval or 3 * detect_interval)

@@ -98,27 +98,59 @@ def refine_from_heatmap(points_norm: np.ndarray, heatmap_logits: np.ndarray) -> 
 
 
 class LandmarkModel:
-    """Runs pose_landmark_full.tflite on regions of a frame."""
+    """Runs pose_landmark_full.tflite on regions of a frame.
 
-    def __init__(self, model_path: Path, *, num_threads: int = 2, refine: bool = True) -> None:
+    The model is loaded without the outputs that are not read (pruning.py): without
+    `segmentation` its 256 x 256 mask head is cut off (about half the model's time), without
+    `refine` its heatmap head too. The outputs kept are bit-identical to the full model's. A
+    run asking for the mask on a model loaded without it reloads the model with the mask once.
+    """
+
+    def __init__(self, model_path: Path, *, num_threads: int = 2, refine: bool = True,
+                 segmentation: bool = False) -> None:
+        self._model_path = Path(model_path)
+        self._num_threads = int(num_threads)
+        self.refine = refine
+        self._load(segmentation)
+
+    def _load(self, segmentation: bool) -> None:
         from ai_edge_litert.interpreter import Interpreter
 
-        self._interpreter = Interpreter(model_path=str(model_path), num_threads=num_threads)
+        from clinic_app.pose.blazepose.pruning import load_pruned
+
+        drop: list[tuple[int, ...]] = []
+        if not segmentation:
+            drop.append((INPUT_SIZE, INPUT_SIZE, 1))
+        if not self.refine:
+            drop.append((64, 64, NUM_LANDMARKS))
+        self._interpreter = Interpreter(
+            model_content=load_pruned(self._model_path, drop), num_threads=self._num_threads
+        )
         self._interpreter.allocate_tensors()
         self._input = self._interpreter.get_input_details()[0]["index"]
         by_shape = {tuple(d["shape"][1:]): d["index"] for d in self._interpreter.get_output_details()}
         self._landmarks_out = by_shape[(NUM_LANDMARKS * 5,)]
         self._flag_out = by_shape[(1,)]
-        self._heatmap_out = by_shape[(64, 64, NUM_LANDMARKS)]
-        self._segmentation_out = by_shape[(INPUT_SIZE, INPUT_SIZE, 1)]
+        self._heatmap_out = by_shape.get((64, 64, NUM_LANDMARKS))
+        self._segmentation_out = by_shape.get((INPUT_SIZE, INPUT_SIZE, 1))
         self._world_out = by_shape[(NUM_LANDMARKS * 3,)]
-        self.refine = refine
+
+    @property
+    def outputs(self) -> set[str]:
+        """Which optional outputs the loaded model computes ("heatmap", "segmentation")."""
+        return {name for name, index in (("heatmap", self._heatmap_out),
+                                         ("segmentation", self._segmentation_out))
+                if index is not None}
 
     def run(
         self, frame_bgr: np.ndarray, region: Region, *, with_segmentation: bool = False
     ) -> LandmarkResult:
         import cv2
 
+        if with_segmentation and self._segmentation_out is None:
+            self._load(segmentation=True)
+        if self.refine and self._heatmap_out is None:
+            self._load(segmentation=self._segmentation_out is not None)
         patch = crop(frame_bgr, region, INPUT_SIZE, replicate=True)
         rgb = cv2.cvtColor(patch, cv2.COLOR_BGR2RGB).astype(np.float32) * np.float32(1.0 / 255.0)
         self._interpreter.set_tensor(self._input, rgb[None])
@@ -128,6 +160,7 @@ class LandmarkModel:
         world = self._interpreter.get_tensor(self._world_out)[0].reshape(NUM_LANDMARKS, 3)
         points = raw[:, :2].astype(np.float64) / INPUT_SIZE
         if self.refine:
+            assert self._heatmap_out is not None
             heatmap = self._interpreter.get_tensor(self._heatmap_out)[0]
             points[:NUM_BODY] = refine_from_heatmap(points[:NUM_BODY], heatmap)
         in_frame = crop_points_to_frame(points, region)
@@ -141,7 +174,7 @@ class LandmarkModel:
             next_region=next_region,
             segmentation=(
                 self._interpreter.get_tensor(self._segmentation_out)[0, :, :, 0].copy()
-                if with_segmentation
+                if with_segmentation and self._segmentation_out is not None
                 else None
             ),
         )
