@@ -7,8 +7,10 @@ keeping the track with the higher mean confidence where two overlap.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -18,7 +20,7 @@ from clinic_app.metrics.activity import activity
 from clinic_app.metrics.angles import joint_angles
 from clinic_app.metrics.catalogue import PERSON_MEASURES, SESSION_MEASURES
 from clinic_app.metrics.coverage import Coverage, coverage
-from clinic_app.metrics.imitation import Imitation, arm_features, imitation
+from clinic_app.metrics.imitation import Imitation, SegmentImitation, arm_features, imitation
 from clinic_app.metrics.joints import JointIndex, joint_index
 from clinic_app.metrics.proximity import body_centre, distance_series, proximity
 from clinic_app.metrics.quality import Quality, assess_quality
@@ -167,3 +169,126 @@ def compute_session_measures(series: Sequence[SkeletonSeries], total_frames: int
     ordered = {f"{r}.{m.key}": values[f"{r}.{m.key}"] for r in ROLES for m in PERSON_MEASURES}
     ordered.update({m.key: values[m.key] for m in SESSION_MEASURES})
     return SessionMeasures(ordered, cov, quality, imit, fps)
+
+
+# --- JSON form, for the stored measures (persistence.measures_store) -------------------------
+
+#: Bump whenever any measure's code changes what it returns: stored measures computed by an
+#: older version are then no longer read (services.measures puts it in their key).
+MEASURES_VERSION = 1
+
+#: JSON has no NaN or infinity (PostgreSQL's json type refuses Python's NaN token), so the
+#: non-finite floats are written as these strings; a float field never holds any other string.
+_NON_FINITE = {"NaN": math.nan, "Infinity": math.inf, "-Infinity": -math.inf}
+
+
+def _float_json(x: float) -> float | str:
+    x = float(x)
+    if math.isnan(x):
+        return "NaN"
+    if math.isinf(x):
+        return "Infinity" if x > 0 else "-Infinity"
+    return x
+
+
+def _float_from(v: object) -> float:
+    if isinstance(v, str):
+        if v not in _NON_FINITE:
+            raise ValueError(f"{v!r} is not a stored number")
+        return _NON_FINITE[v]
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"{v!r} is not a stored number")
+    return float(v)
+
+
+def _extra_json(value: object) -> object:
+    """A value of SessionMeasures.extra, tagged where plain JSON would lose its type."""
+    if value is None or isinstance(value, (bool, int, str)):
+        return value
+    if isinstance(value, float):
+        return {"$float": _float_json(value)}
+    if isinstance(value, (list, tuple)):
+        items = [_extra_json(v) for v in value]
+        return {"$tuple": items} if isinstance(value, tuple) else items
+    if isinstance(value, dict) and all(isinstance(k, str) for k in value):
+        return {"$dict": {k: _extra_json(v) for k, v in value.items()}}
+    raise TypeError(f"{type(value).__name__} in SessionMeasures.extra has no JSON form")
+
+
+def _extra_from(value: object) -> object:
+    if isinstance(value, list):
+        return [_extra_from(v) for v in value]
+    if isinstance(value, dict):
+        (tag, inner), = value.items()
+        if tag == "$float":
+            return _float_from(inner)
+        if tag == "$tuple" and isinstance(inner, list):
+            return tuple(_extra_from(v) for v in inner)
+        if tag == "$dict" and isinstance(inner, dict):
+            return {k: _extra_from(v) for k, v in inner.items()}
+        raise ValueError(f"unknown stored extra tag {tag!r}")
+    return value
+
+
+def measures_to_json(m: SessionMeasures) -> dict[str, object]:
+    """SessionMeasures as plain JSON data (no NaN tokens), read back exactly by
+    measures_from_json; TypeError if `extra` holds something JSON cannot say."""
+    imit = None
+    if m.imitation is not None:
+        imit = {
+            "distance_deg": _float_json(m.imitation.distance_deg),
+            "lag_s": _float_json(m.imitation.lag_s),
+            "segments": [
+                {"start_s": _float_json(s.start_s), "stop_s": _float_json(s.stop_s),
+                 "lag_s": _float_json(s.lag_s), "distance_deg": _float_json(s.distance_deg),
+                 "mirrored": bool(s.mirrored)}
+                for s in m.imitation.segments
+            ],
+        }
+    return {
+        "values": {k: _float_json(v) for k, v in m.values.items()},
+        "coverage": {"total_frames": int(m.coverage.total_frames),
+                     "child_frames": int(m.coverage.child_frames),
+                     "therapist_frames": int(m.coverage.therapist_frames),
+                     "both_frames": int(m.coverage.both_frames)},
+        "quality": {"flags": [str(f) for f in m.quality.flags],
+                    "median_confidence": _float_json(m.quality.median_confidence),
+                    "bone_ratios": {k: _float_json(v) for k, v in m.quality.bone_ratios.items()}},
+        "imitation": imit,
+        "fps": _float_json(m.fps),
+        "extra": {k: _extra_json(v) for k, v in m.extra.items()},
+    }
+
+
+def measures_from_json(data: Mapping[str, Any]) -> SessionMeasures:
+    """The SessionMeasures that measures_to_json wrote; ValueError if `data` is not that form
+    (a stored payload from an unknown format is then recomputed, not trusted)."""
+    try:
+        cov, qual, imit = data["coverage"], data["quality"], data["imitation"]
+        imitation = None
+        if imit is not None:
+            imitation = Imitation(
+                distance_deg=_float_from(imit["distance_deg"]), lag_s=_float_from(imit["lag_s"]),
+                segments=tuple(
+                    SegmentImitation(start_s=_float_from(s["start_s"]),
+                                     stop_s=_float_from(s["stop_s"]),
+                                     lag_s=_float_from(s["lag_s"]),
+                                     distance_deg=_float_from(s["distance_deg"]),
+                                     mirrored=bool(s["mirrored"]))
+                    for s in imit["segments"]))
+        return SessionMeasures(
+            values={str(k): _float_from(v) for k, v in data["values"].items()},
+            coverage=Coverage(total_frames=int(cov["total_frames"]),
+                              child_frames=int(cov["child_frames"]),
+                              therapist_frames=int(cov["therapist_frames"]),
+                              both_frames=int(cov["both_frames"])),
+            quality=Quality(flags=tuple(str(f) for f in qual["flags"]),
+                            median_confidence=_float_from(qual["median_confidence"]),
+                            bone_ratios={str(k): _float_from(v)
+                                         for k, v in qual["bone_ratios"].items()}),
+            imitation=imitation,
+            fps=_float_from(data["fps"]),
+            extra={str(k): _extra_from(v) for k, v in data["extra"].items()},
+        )
+    except (KeyError, TypeError, AttributeError) as exc:
+        raise ValueError(f"not stored measures: {exc}") from exc

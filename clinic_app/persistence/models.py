@@ -212,6 +212,26 @@ class SkeletonChunkRow(Base):
     payload: Mapped[bytes] = mapped_column(LargeBinary)
 
 
+class RunMeasuresRow(Base):
+    """A run's computed motor-skill measures, kept so a report need not compute them again.
+
+    `key` is a SHA-256 (hex) of everything the measures depend on (services.measures): the
+    measure code's version, the run's progress, each track's role and frames, the recording's
+    length, the child's height and whose measures were asked for. A row whose key no longer
+    matches is simply never read; `payload` is metrics.session_measures.measures_to_json.
+    """
+
+    __tablename__ = "run_measures"
+    __table_args__ = (UniqueConstraint("run_id", "key", name="uq_run_measures_run_key"),)
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    #: No index of its own: the unique (run_id, key) constraint's index starts with run_id.
+    run_id: Mapped[int] = mapped_column(ForeignKey("processing_runs.id", ondelete="CASCADE"))
+    key: Mapped[str] = mapped_column(String(64))
+    payload: Mapped[dict[str, Any]] = mapped_column(JSON)
+    computed_at: Mapped[dt.datetime] = mapped_column(DateTime, default=utcnow)
+
+
 class AuditRow(Base):
     """One change to patient data: what, when, and the record before and after (JSON)."""
 

@@ -9,10 +9,12 @@ continues exactly where the stored frames end.
 
 from __future__ import annotations
 
+from clinic_app.persistence.measures_store import MeasuresRepository
 from clinic_app.persistence.runs import RunRepository, parameters_key, resume_state_json
 from clinic_app.persistence.skeletons import TRACK_ROLES, SkeletonRepository
 
 __all__ = [
+    "MeasuresRepository",
     "TRACK_ROLES",
     "RunRepository",
     "SkeletonRepository",

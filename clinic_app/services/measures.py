@@ -2,15 +2,21 @@
 
 Measures are computed from the stored skeleton series of each recording's latest finished
 processing run (raw series; the measures filter for themselves), with the child's height on the
-session date for the bone-length check. Nothing is stored: the series are the record, and the
-measures are a view of them that follows any later role correction. Within one process they are
-kept in memory by everything they depend on, so a report made again costs only its drawing.
+session date for the bone-length check. The series are the record; the measures are a view of
+them, computed once and then kept, by a key of everything they depend on (measures_key): in
+memory for this process, and in the database (persistence.measures_store) for every later one,
+so a report over twenty one-hour sessions reads them instead of computing them again. A role
+correction, a new run, a changed height or a new MEASURES_VERSION changes the key, and the
+measures are computed afresh.
 """
 
 from __future__ import annotations
 
 import csv
 import datetime as dt
+import hashlib
+import json
+import logging
 import math
 import os
 import tempfile
@@ -18,7 +24,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.errors import DatabaseError, InvalidInput, NotFound
 from clinic_app.domain.patients import Patient
 from clinic_app.domain.processing import ProcessingRun
 from clinic_app.domain.sessions import SessionRecording, TherapySession
@@ -26,9 +32,12 @@ from clinic_app.domain.skeleton import TrackInfo
 from clinic_app.domain.task import TaskContext
 from clinic_app.metrics.catalogue import PERSON_MEASURES, SESSION_MEASURES, measure_def
 from clinic_app.metrics.session_measures import (
+    MEASURES_VERSION,
     ROLES,
     SessionMeasures,
     compute_session_measures,
+    measures_from_json,
+    measures_to_json,
 )
 from clinic_app.persistence.database import Database
 
@@ -57,42 +66,106 @@ def _therapist_codes(db: Database) -> dict[int, str]:
                                                         include_archived=True) if p.id}
 
 
-#: Measures already computed in this process, by everything they depend on (see _cache_key);
-#: a report made again from the GUI, or after changing only its notes, reuses them.
-_CACHE: dict[tuple, SessionMeasures] = {}
+log = logging.getLogger(__name__)
+
+#: Measures already computed or read in this process, by (database URL, measures_key); a report
+#: made again from the GUI, or after changing only its notes, reuses them.
+_CACHE: dict[tuple[str, str], SessionMeasures] = {}
 CACHE_SIZE = 256
 
 
-def _cache_key(db: Database, run: ProcessingRun, tracks: Sequence[TrackInfo], total_frames: int,
-               child_height_m: float | None, person_roles: Sequence[str]) -> tuple:
-    """What a run's measures depend on: the stored run (its id, and when and how far it
-    finished, in case an id is reused after a deletion), each track's role (a correction in
-    review changes the measures), the recording's length, the child's height and whose
-    measures were asked for."""
-    track_key = tuple((t.track_id, t.role, t.manual_role, t.frames_valid, t.convention)
-                      for t in tracks)
-    return (db.url, run.id, run.finished_at, run.frames_done, track_key, int(total_frames),
-            child_height_m, tuple(person_roles))
+def measures_key(run: ProcessingRun, tracks: Sequence[TrackInfo], total_frames: int,
+                 child_height_m: float | None, person_roles: Sequence[str]) -> str:
+    """SHA-256 (hex) of what a run's measures depend on: the measure code's version, the stored
+    run (its id, and when and how far it finished, in case an id is reused after a deletion),
+    each track's role, manual role, valid frames and skeleton (a correction in review changes
+    the measures), the recording's length in frames, the child's height in metres (exactly, as
+    its float's hex) and whose measures were asked for."""
+    facts = {
+        "version": MEASURES_VERSION,
+        "run": run.id,
+        "finished_at": run.finished_at.isoformat() if run.finished_at else None,
+        "frames_done": int(run.frames_done),
+        "tracks": [[int(t.track_id), str(t.role), None if t.manual_role is None
+                    else str(t.manual_role), int(t.frames_valid), str(t.convention)]
+                   for t in sorted(tracks, key=lambda t: t.track_id)],
+        "total_frames": int(total_frames),
+        "child_height_m": None if child_height_m is None else float(child_height_m).hex(),
+        "person_roles": [str(r) for r in person_roles],
+    }
+    text = json.dumps(facts, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def _remember(key: tuple, measures: SessionMeasures) -> None:
+def _remember(key: tuple[str, str], measures: SessionMeasures) -> None:
     if len(_CACHE) >= CACHE_SIZE:
         _CACHE.pop(next(iter(_CACHE)))  # the oldest entry
     _CACHE[key] = measures
 
 
 def clear_cache() -> None:
-    """Forget measures computed so far (benchmarks time the cold computation)."""
+    """Forget measures kept in this process (as a new process would start); the stored ones
+    stay (benchmarks time reading them)."""
     _CACHE.clear()
+
+
+def _stored(db: Database, run_id: int, key: str) -> SessionMeasures | None:
+    from clinic_app.persistence.measures_store import MeasuresRepository
+
+    payload = MeasuresRepository(db).get(run_id, key)
+    if payload is None:
+        return None
+    try:
+        return measures_from_json(payload)
+    except ValueError as exc:  # a payload of a form this version cannot read: compute again
+        log.warning("Stored measures of run %s are unreadable (%s); computing them again.",
+                    run_id, exc)
+        return None
+
+
+def _store(db: Database, run_id: int, key: str, measures: SessionMeasures) -> None:
+    """Keep complete measures for later processes; a failure to store costs only speed."""
+    from clinic_app.persistence.measures_store import MeasuresRepository
+
+    try:
+        MeasuresRepository(db).put(run_id, key, measures_to_json(measures))
+    except (TypeError, InvalidInput, NotFound, DatabaseError) as exc:
+        log.warning("The measures of run %s were not stored (%s); they will be computed "
+                    "again next time.", run_id, exc)
+
+
+def run_measures(db: Database, run: ProcessingRun, total_frames: int,
+                 child_height_m: float | None, person_roles: Sequence[str] = ROLES
+                 ) -> SessionMeasures:
+    """The measures of one finished run: from memory, else from the database, else computed
+    from its skeleton series and stored (only once complete: an error or a cancel while
+    computing stores nothing)."""
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    if run.id is None:
+        raise InvalidInput("Measures need a saved processing run.")
+    skeletons = SkeletonRepository(db)
+    key = measures_key(run, skeletons.tracks(run.id), total_frames, child_height_m,
+                       person_roles)
+    measures = _CACHE.get((db.url, key))
+    if measures is None:
+        measures = _stored(db, run.id, key)
+        if measures is None:
+            measures = compute_session_measures(
+                skeletons.load_run_series(run.id), total_frames=total_frames,
+                child_height_m=child_height_m, person_roles=person_roles)
+            _store(db, run.id, key, measures)
+        _remember((db.url, key), measures)
+    return measures
 
 
 def _measure_recordings(db: Database, child: Patient, sessions: Iterable[TherapySession],
                         therapists: dict[int, str], task: TaskContext | None = None,
                         person_roles: Sequence[str] = ROLES) -> list[RecordingMeasures]:
-    from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+    from clinic_app.persistence.repositories import RunRepository
     from clinic_app.services import records
 
-    runs, skeletons = RunRepository(db), SkeletonRepository(db)
+    runs = RunRepository(db)
     out: list[RecordingMeasures] = []
     sessions = list(sessions)
     for k, session in enumerate(sessions):
@@ -107,15 +180,8 @@ def _measure_recordings(db: Database, child: Patient, sessions: Iterable[Therapy
             run = runs.latest_done_run(recording.id)
             if run is None or run.id is None:
                 continue
-            child_height = height.height_m if height else None
-            key = _cache_key(db, run, skeletons.tracks(run.id), recording.frame_count,
-                             child_height, person_roles)
-            measures = _CACHE.get(key)
-            if measures is None:
-                measures = compute_session_measures(
-                    skeletons.load_run_series(run.id), total_frames=recording.frame_count,
-                    child_height_m=child_height, person_roles=person_roles)
-                _remember(key, measures)
+            measures = run_measures(db, run, recording.frame_count,
+                                    height.height_m if height else None, person_roles)
             out.append(RecordingMeasures(
                 session=session, child_code=child.code,
                 therapist_code=therapists.get(session.therapist_id or -1),
