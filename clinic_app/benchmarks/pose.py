@@ -7,6 +7,12 @@ frames per second and milliseconds per frame of each stage, next to the target (
 two people on a 2-core machine). Stage times are those of the service itself (its `timings`):
 "decode" is the time the pipeline waited for a decoded frame, which the reader thread mostly
 hides; the decoder's own cost is measured apart, on the same frames.
+
+On a machine shared with other work the wall-clock figures move with the load, so the process's
+CPU time per frame (all its threads: decoding, both models, tracking, database) is printed as
+well: it moves much less, and on N idle cores the loop can at best run at N / that. The
+default clip has two participants and a small bystander whom only the detector's tiles find;
+--no-tiles measures the two participants alone.
 """
 
 from __future__ import annotations
@@ -34,6 +40,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="scale frames to this long side (default 640; 0 = full size)")
     parser.add_argument("--frames", type=int, default=0, help="frames to process (0 = all)")
     parser.add_argument("--chunk-frames", type=int, default=120, help="frames per commit")
+    parser.add_argument("--no-tiles", action="store_true",
+                        help="full-frame detection only: on the default clip the two "
+                             "participants without the bystander")
+    parser.add_argument("--threads", type=int, default=0,
+                        help="XNNPACK threads per model (default: the backend's)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -60,7 +71,7 @@ def _decode_only(video: Path, max_long_side: int | None, frames: int | None) -> 
 
 
 def measure(video: Path, max_long_side: int | None, frames: int | None,
-            chunk_frames: int) -> dict[str, Any]:
+            chunk_frames: int, estimator: dict[str, Any] | None = None) -> dict[str, Any]:
     import scipy.optimize  # noqa: F401 - its one-time import is not a per-frame cost
 
     from clinic_app.persistence.database import open_database
@@ -80,11 +91,12 @@ def measure(video: Path, max_long_side: int | None, frames: int | None,
             rec = records.import_recording(db, session.id, video)
             assert rec.id is not None
             timings: dict[str, float] = {}
-            opts = ProcessingOptions(max_long_side=max_long_side, max_frames=frames)
-            t0 = time.perf_counter()
+            opts = ProcessingOptions(max_long_side=max_long_side, max_frames=frames,
+                                     estimator=dict(estimator or {}))
+            t0, cpu0 = time.perf_counter(), time.process_time()
             run = process_recording(db, rec.id, options=opts, chunk_frames=chunk_frames,
                                     timings=timings)
-            wall = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
             assert run.id is not None
             tracks = SkeletonRepository(db).tracks(run.id)
         finally:
@@ -102,12 +114,16 @@ def measure(video: Path, max_long_side: int | None, frames: int | None,
     }
     loop = sum(stages.values())
     people = sorted((t.frames_valid for t in tracks), reverse=True)
+    person_frames = sum(people)
     return {
         "video": str(video), "frames": n, "frame_size_long_side": max_long_side or "full",
         "fps_end_to_end": n / wall if wall > 0 else 0.0,
         "fps_pipeline": run.fps_measured,
         "wall_s": wall, "start_up_s": max(0.0, wall - loop),
         "ms_per_frame": {k: 1000.0 * v / max(1, n) for k, v in stages.items()},
+        "cpu_ms_per_frame": 1000.0 * cpu / max(1, n),
+        "landmarks_ms_per_person_frame": 1000.0 * stages["landmarks"] / max(1, person_frames),
+        "estimator_options": dict(estimator or {}),
         "decode_alone_ms_per_frame": 1000.0 * _decode_only(video, max_long_side, frames or None),
         "tracks_frames_valid": people,
         "target_fps": TARGET_FPS,
@@ -121,14 +137,21 @@ def run(args: argparse.Namespace) -> int:
 
     if not args.video.is_file():
         raise RecordingError(f"The benchmark video {args.video} is not there; pass --video FILE.")
+    estimator: dict[str, Any] = {}
+    if args.no_tiles:
+        estimator["tiles"] = False
+    if args.threads:
+        estimator["num_threads"] = args.threads
     figures = measure(args.video, args.max_long_side or None, args.frames or None,
-                      args.chunk_frames)
+                      args.chunk_frames, estimator)
     if args.json:
         print(json.dumps(figures, indent=2))
         return 0
     print(f"pose benchmark: {figures['video']}")
     print(f"  {figures['frames']} frames, long side {figures['frame_size_long_side']} px, "
           f"{figures['cpu_count']} CPUs, load average {figures['load_average']}")
+    if figures["estimator_options"]:
+        print(f"  estimator options: {figures['estimator_options']}")
     print(f"  end to end (incl. model load): {figures['fps_end_to_end']:.1f} fps "
           f"({figures['wall_s']:.1f} s)")
     print(f"  processing loop:               {figures['fps_pipeline'] or 0:.1f} fps "
@@ -138,5 +161,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"    {name:<16}{ms:8.2f}")
     print(f"    {'decode alone':<16}{figures['decode_alone_ms_per_frame']:8.2f}  "
           "(hidden by the reader thread)")
+    print(f"  landmarks per person found: {figures['landmarks_ms_per_person_frame']:.2f} ms")
+    cpus = figures["cpu_count"] or 1
+    print(f"  process CPU, all threads:   {figures['cpu_ms_per_frame']:.2f} ms per frame "
+          f"(on {cpus} idle cores at best {1000.0 * cpus / figures['cpu_ms_per_frame']:.0f} fps)"
+          if figures["cpu_ms_per_frame"] > 0 else "")
     print(f"  frames per track: {figures['tracks_frames_valid']}")
     return 0
