@@ -6,6 +6,13 @@ synthetic play of bench metrics, the child's range widening over the months, one
 the child mostly lost) are committed through the SkeletonRepository, then times
 services.reports.export_report end to end: loading every series, computing every measure,
 fitting the trends and drawing the PDF. Target (issue 4): under 15 s for 20 sessions.
+
+Two figures: cold (nothing stored yet: every run's measures computed from its series and
+stored in run_measures) and warm, in a NEW Python process on the same database file, as the
+GUI or the next `clinic-app report` would start (measures read from the store; only the last
+session's series is loaded, for the skeleton snapshots). Twenty one-hour sessions:
+`clinic-app bench report --minutes 60` (set-up about 2.2 s and 100 MB of SQLite per hour
+session, not timed).
 """
 
 from __future__ import annotations
@@ -13,6 +20,9 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import hashlib
+import json
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -29,6 +39,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--lang", choices=("en", "pt"), default="en")
     parser.add_argument("-o", "--output", type=Path,
                         help="keep the PDF here (default: a temporary file)")
+    parser.add_argument("--no-new-process", action="store_true",
+                        help="time the warm report in this process (memory cleared) instead "
+                             "of in a new one")
 
 
 def _populate(db, sessions: int, minutes: float, fps: float) -> None:
@@ -77,41 +90,81 @@ def _populate(db, sessions: int, minutes: float, fps: float) -> None:
         runs.set_status(run.id, "done")
 
 
-def run(args: argparse.Namespace) -> int:
+def _timed_report(db_path: Path, out: Path, lang: str) -> dict[str, float]:
+    """Build and draw the report once, with nothing kept in this process's memory."""
     from clinic_app.persistence.database import open_database
     from clinic_app.reports.pdf import write_report_pdf
     from clinic_app.services.measures import clear_cache
     from clinic_app.services.reports import build_report_data
 
-    with tempfile.TemporaryDirectory() as tmp:
-        db = open_database(Path(tmp) / "bench.sqlite3")
-        t0 = time.perf_counter()
-        _populate(db, args.sessions, args.minutes, args.fps)
-        setup = time.perf_counter() - t0
-        out = args.output or Path(tmp) / "report.pdf"
+    db = open_database(db_path)
+    try:
         write_report_pdf  # noqa: B018 - imported before timing, as the GUI has it loaded
         clear_cache()
         t0, c0 = time.perf_counter(), time.process_time()
-        data = build_report_data(db, "C001", lang=args.lang)
+        data = build_report_data(db, "C001", lang=lang)
         t1, c1 = time.perf_counter(), time.process_time()
         write_report_pdf(data, out)
         t2, c2 = time.perf_counter(), time.process_time()
-        t3 = time.perf_counter()
-        write_report_pdf(build_report_data(db, "C001", lang=args.lang), out)
-        t4 = time.perf_counter()
+    finally:
+        db.dispose()
+    return {"data_s": t1 - t0, "data_cpu_s": c1 - c0, "pdf_s": t2 - t1, "pdf_cpu_s": c2 - c1,
+            "total_s": t2 - t0, "total_cpu_s": c2 - c0}
+
+
+def _warm_in_new_process(db_path: Path, out: Path, lang: str) -> dict[str, float]:
+    """_timed_report in a fresh interpreter (python -m clinic_app.benchmarks.report)."""
+    done = subprocess.run(
+        [sys.executable, "-m", "clinic_app.benchmarks.report", str(db_path), str(out), lang],
+        capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"the warm report process failed:\n{done.stderr}")
+    return dict(json.loads(done.stdout.strip().splitlines()[-1]))
+
+
+def _print_figures(label: str, f: dict[str, float]) -> None:
+    print(f"{label}: measures + trends {f['data_s']:.2f} s wall ({f['data_cpu_s']:.2f} s CPU), "
+          f"PDF {f['pdf_s']:.2f} s; total {f['total_s']:.2f} s wall, "
+          f"{f['total_cpu_s']:.2f} s CPU")
+
+
+def run(args: argparse.Namespace) -> int:
+    from clinic_app.persistence.database import open_database
+    from clinic_app.persistence.repositories import MeasuresRepository
+    from clinic_app.services.measures import clear_cache
+
+    with tempfile.TemporaryDirectory() as tmp:
+        db_path = Path(tmp) / "bench.sqlite3"
+        db = open_database(db_path)
+        t0 = time.perf_counter()
+        _populate(db, args.sessions, args.minutes, args.fps)
+        setup = time.perf_counter() - t0
+        db.dispose()
+        size_mb = db_path.stat().st_size / 1e6
+        out = args.output or Path(tmp) / "report.pdf"
+        cold = _timed_report(db_path, out, args.lang)  # computes and stores every measure
+        db = open_database(db_path)
+        stored = MeasuresRepository(db).count()
+        db.dispose()
+        if args.no_new_process:
+            clear_cache()
+            warm = _timed_report(db_path, out, args.lang)
+        else:
+            warm = _warm_in_new_process(db_path, out, args.lang)
         from pypdf import PdfReader
 
         pages = len(PdfReader(str(out)).pages)
         size_kb = out.stat().st_size / 1024
-        db.dispose()
     frames = int(round(args.minutes * 60 * args.fps))
     print(f"history: {args.sessions} sessions x {args.minutes:g} min at {args.fps:g} fps "
-          f"({frames} frames x 2 people each); set-up {setup:.1f} s (not timed)")
-    print(f"load series + all measures + trends: {t1 - t0:.2f} s wall, {c1 - c0:.2f} s CPU")
-    print(f"PDF (charts, snapshots, layout): {t2 - t1:.2f} s wall, {c2 - c1:.2f} s CPU, "
-          f"{pages} pages, {size_kb:.0f} KB")
-    print(f"total: {t2 - t0:.2f} s wall, {c2 - c0:.2f} s CPU "
-          f"(target < {TARGET_S:g} s for 20 sessions)")
-    print(f"the same report again in this process (measures kept in memory): "
-          f"{t4 - t3:.2f} s wall")
+          f"({frames} frames x 2 people each); set-up {setup:.1f} s, {size_mb:.0f} MB of "
+          "SQLite (not timed)")
+    _print_figures("cold (measures computed from the series and stored)", cold)
+    where = "this process, memory cleared" if args.no_new_process else "a new process"
+    _print_figures(f"warm ({where}: {stored} stored measures read)", warm)
+    print(f"PDF: {pages} pages, {size_kb:.0f} KB; target < {TARGET_S:g} s for 20 sessions")
     return 0
+
+
+if __name__ == "__main__":  # the warm report of run(), in its own process
+    print(json.dumps(_timed_report(Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3])))
