@@ -11,7 +11,7 @@ Two figures: cold (nothing stored yet: every run's measures computed from its se
 stored in run_measures) and warm, in a NEW Python process on the same database file, as the
 GUI or the next `clinic-app report` would start (measures read from the store; only the last
 session's series is loaded, for the skeleton snapshots). Twenty one-hour sessions:
-`clinic-app bench report --minutes 60` (set-up about 2.2 s and 100 MB of SQLite per hour
+`clinic-app bench report --minutes 60` (set-up about 2.2 s and 160 MB of SQLite per hour
 session, not timed).
 """
 
