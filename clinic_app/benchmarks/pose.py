@@ -37,7 +37,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--video", type=Path, default=DEFAULT_VIDEO,
                         help=f"two-person recording (default {DEFAULT_VIDEO})")
     parser.add_argument("--max-long-side", type=int, default=640,
-                        help="scale frames to this long side (default 640; 0 = full size)")
+                        help="scale the clip to this long side (default 640; 0 = full size)")
+    parser.add_argument("--from-full-size", action="store_true",
+                        help="decode the full-size file and scale each frame in the pipeline, "
+                        "instead of processing a copy of the clip written at that size once "
+                        "(the clip a 640 px camera would have recorded)")
     parser.add_argument("--frames", type=int, default=0, help="frames to process (0 = all)")
     parser.add_argument("--chunk-frames", type=int, default=120, help="frames per commit")
     parser.add_argument("--no-tiles", action="store_true",
@@ -68,6 +72,30 @@ def _decode_only(video: Path, max_long_side: int | None, frames: int | None) -> 
         n += 1
     cap.release()
     return (time.perf_counter() - t0) / max(1, n)
+
+
+def scaled_copy(video: Path, long_side: int, folder: Path) -> Path:
+    """The clip written once at `long_side` px (mp4v), as a camera of that size records it,
+    so that the benchmark decodes what such a clinic camera delivers."""
+    import cv2
+
+    cap = cv2.VideoCapture(str(video))
+    fps = cap.get(cv2.CAP_PROP_FPS) or 30.0
+    w, h = int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)), int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT))
+    scale = min(1.0, long_side / max(w, h))
+    size = (max(2, round(w * scale / 2) * 2), max(2, round(h * scale / 2) * 2))
+    out_path = folder / f"{video.stem}_{long_side}px.mp4"
+    out = cv2.VideoWriter(str(out_path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
+    try:
+        while True:
+            ok, frame = cap.read()
+            if not ok:
+                break
+            out.write(cv2.resize(frame, size, interpolation=cv2.INTER_AREA))
+    finally:
+        cap.release()
+        out.release()
+    return out_path
 
 
 def measure(video: Path, max_long_side: int | None, frames: int | None,
@@ -116,7 +144,8 @@ def measure(video: Path, max_long_side: int | None, frames: int | None,
     people = sorted((t.frames_valid for t in tracks), reverse=True)
     person_frames = sum(people)
     return {
-        "video": str(video), "frames": n, "frame_size_long_side": max_long_side or "full",
+        "video": str(video), "frames": n,
+        "frame_size_long_side": max_long_side or max(int(rec.width), int(rec.height)),
         "fps_end_to_end": n / wall if wall > 0 else 0.0,
         "fps_pipeline": run.fps_measured,
         "wall_s": wall, "start_up_s": max(0.0, wall - loop),
@@ -142,12 +171,18 @@ def run(args: argparse.Namespace) -> int:
         estimator["tiles"] = False
     if args.threads:
         estimator["num_threads"] = args.threads
-    figures = measure(args.video, args.max_long_side or None, args.frames or None,
-                      args.chunk_frames, estimator)
+    with tempfile.TemporaryDirectory(prefix="clinic-bench-clip-") as tmp:
+        video, long_side = args.video, args.max_long_side or None
+        if long_side and not args.from_full_size:
+            video, long_side = scaled_copy(args.video, long_side, Path(tmp)), None
+        figures = measure(video, long_side, args.frames or None, args.chunk_frames, estimator)
+    figures["source_video"] = str(args.video)
+    figures["clip"] = ("scaled per frame in the pipeline" if args.from_full_size or
+                       not args.max_long_side else f"copy written at {args.max_long_side} px")
     if args.json:
         print(json.dumps(figures, indent=2))
         return 0
-    print(f"pose benchmark: {figures['video']}")
+    print(f"pose benchmark: {figures['source_video']} ({figures['clip']})")
     print(f"  {figures['frames']} frames, long side {figures['frame_size_long_side']} px, "
           f"{figures['cpu_count']} CPUs, load average {figures['load_average']}")
     if figures["estimator_options"]:
