@@ -85,7 +85,7 @@ def scaled_copy(video: Path, long_side: int, folder: Path) -> Path:
     scale = min(1.0, long_side / max(w, h))
     size = (max(2, round(w * scale / 2) * 2), max(2, round(h * scale / 2) * 2))
     out_path = folder / f"{video.stem}_{long_side}px.mp4"
-    out = cv2.VideoWriter(str(out_path), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
+    out = cv2.VideoWriter(str(out_path), cv2.VideoWriter.fourcc(*"mp4v"), fps, size)
     try:
         while True:
             ok, frame = cap.read()
