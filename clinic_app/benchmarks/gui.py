@@ -24,10 +24,13 @@ import time
 from pathlib import Path
 from typing import Any
 
+from clinic_app.domain.errors import ClinicError
+
 DESCRIPTION = "GUI: longest event-loop stall while processing; 3D view updates/s (Qt vs open3d)"
 
 TARGET_STALL_MS = 50.0
 TARGET_UPDATES_S = 15.0
+DEFAULT_JOB_TIMEOUT_S = 600.0
 DEFAULT_VIDEO = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "pose2sim" / "multi_cam01.mp4"
 
 
@@ -43,6 +46,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--runner", choices=["process", "thread", "both"], default="both",
                         help="where processing runs: a child process, a worker thread, or "
                              "both one after the other (default both, to compare)")
+    parser.add_argument("--job-timeout", type=float, default=DEFAULT_JOB_TIMEOUT_S,
+                        help="seconds one processing job may take before the benchmark stops "
+                             f"with an error (default {DEFAULT_JOB_TIMEOUT_S:g})")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -123,22 +129,59 @@ def _prepare_db(db: Any, video: Path) -> int:
     return stored_id(recording.id, "recording")
 
 
-def _stall_while_processing(app: Any, window: Any, recording_id: int) -> dict[str, Any]:
+class JobDidNotFinish(ClinicError):
+    """The benchmark's processing job gave no result in time, or ended without one."""
+
+
+def _stall_while_processing(app: Any, window: Any, recording_id: int,
+                            timeout_s: float = DEFAULT_JOB_TIMEOUT_S) -> dict[str, Any]:
     queue = window.processing.queue
     state: dict[str, Any] = {"progress": 0, "done": False, "error": None}
     queue.job_progress.connect(lambda _p: state.__setitem__("progress", state["progress"] + 1))
     queue.job_succeeded.connect(lambda _rid, run: state.update(done=True, run=run))
     queue.job_failed.connect(lambda _rid, exc: state.update(done=True, error=exc))
+    queue.job_cancelled.connect(lambda _rid: state.update(
+        done=True, error=JobDidNotFinish("The benchmark's processing job was cancelled.")))
     probe = _LatenessProbe(10)
     probe.start()
     t0 = time.perf_counter()
-    window.processing.enqueue(recording_id)
+    if not window.processing.enqueue(recording_id):
+        probe.stop()
+        raise JobDidNotFinish(f"Recording {recording_id} could not be queued for processing.")
+    idle_since: float | None = None
     while not state["done"]:
         app.processEvents()
         time.sleep(0.001)
+        now = time.perf_counter()
+        if state["done"]:
+            break
+        # the queue went idle and no result came within a second: it will never come
+        idle_since = (idle_since or now) if not queue.is_busy() else None
+        if idle_since is not None and now - idle_since > 1.0:
+            probe.stop()
+            raise JobDidNotFinish(
+                "The processing queue finished its job without reporting a result "
+                f"(after {now - t0:.1f} s, {state['progress']} progress signals).")
+        if now - t0 > timeout_s:
+            probe.stop()
+            queue.cancel_all()
+            queue.wait(60_000)
+            raise JobDidNotFinish(
+                f"The processing job gave no result within {timeout_s:g} s "
+                f"({state['progress']} progress signals; the queue is "
+                f"{'still busy' if queue.is_busy() else 'idle'}); it was cancelled. "
+                "Pass --job-timeout to allow longer.")
     wall = time.perf_counter() - t0
     probe.stop()
-    queue.wait()
+    # the result comes before the queue has taken the job off (its `done` is a later event):
+    # let the queue get there, or the next job's enqueue would find this one still current
+    t_idle = time.perf_counter() + 60.0
+    while queue.is_busy() and time.perf_counter() < t_idle:
+        app.processEvents()
+        time.sleep(0.001)
+    if queue.is_busy():
+        raise JobDidNotFinish("The processing queue did not become idle within 60 s of the "
+                              "job's result.")
     if state["error"] is not None:
         raise state["error"]
     run = state["run"]
@@ -308,7 +351,7 @@ def run(args: argparse.Namespace) -> int:
 
                     for old in RunRepository(db).runs_for_recording(rid):
                         SkeletonRepository(db).delete_run(stored_id(old.id, "run"))
-                stalls[runner] = _stall_while_processing(app, window, rid)
+                stalls[runner] = _stall_while_processing(app, window, rid, args.job_timeout)
             rates = _view_rates(app, window, db, rid, args.updates)
             people = [p for k in range(window.review.frame_count) for p in window.review.people_at(k)[1]]
             sample = people[0] if people else None

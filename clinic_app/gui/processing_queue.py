@@ -127,9 +127,12 @@ class ProcessingQueue(QObject):
         handle = TaskHandle(lambda task: self._process(rid, task), name=f"process-{rid}",
                             nice=self.worker_nice)
         handle.progress.connect(self._on_progress)
-        handle.succeeded.connect(lambda run, rid=rid: self.job_succeeded.emit(rid, run))
-        handle.failed.connect(lambda exc, rid=rid: self.job_failed.emit(rid, exc))
-        handle.cancelled.connect(lambda rid=rid: self.job_cancelled.emit(rid))
+        # the outcome arrives before `done` (the thread still ending): the recording is no
+        # longer the current one from here on, so a slot of job_succeeded/failed/cancelled may
+        # queue it again (it starts once the thread has ended) instead of being refused
+        handle.succeeded.connect(lambda run, rid=rid: self._succeeded(rid, run))
+        handle.failed.connect(lambda exc, rid=rid: self._failed(rid, exc))
+        handle.cancelled.connect(lambda rid=rid: self._cancelled(rid))
         handle.done.connect(self._on_done)
         self._current = handle
         self.queue_changed.emit()
@@ -161,6 +164,22 @@ class ProcessingQueue(QObject):
                 seconds_left=left,
             )
         )
+
+    def _job_over(self, recording_id: int) -> None:
+        if self._current_id == recording_id:
+            self._current_id = None
+
+    def _succeeded(self, recording_id: int, run: object) -> None:
+        self._job_over(recording_id)
+        self.job_succeeded.emit(recording_id, run)
+
+    def _failed(self, recording_id: int, exc: object) -> None:
+        self._job_over(recording_id)
+        self.job_failed.emit(recording_id, exc)
+
+    def _cancelled(self, recording_id: int) -> None:
+        self._job_over(recording_id)
+        self.job_cancelled.emit(recording_id)
 
     def _on_done(self) -> None:
         self._current = None

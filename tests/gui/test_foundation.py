@@ -132,6 +132,29 @@ def test_queue_runs_jobs_one_after_another(qtbot):
     assert "100 / 100 frames" in last.describe()
 
 
+def test_queue_takes_a_recording_again_once_its_result_is_reported(qtbot):
+    """The result signal comes before the job's thread has ended: a slot that queues the same
+    recording again (a re-run, a resume after cancel) must not be refused. (The benchmark did
+    this right after job_succeeded, was refused, and waited for ever for a job never started.)"""
+    from clinic_app.gui.processing_queue import ProcessingQueue
+
+    q = ProcessingQueue(lambda rid, task: f"run-{rid}", frame_count=lambda rid: 10)
+    done, requeued = [], []
+
+    def again(rid, run):
+        done.append(run)
+        if len(done) == 1:
+            requeued.append((q.enqueue(rid), q.pending(), q.current()))
+
+    q.job_succeeded.connect(again)
+    assert q.enqueue(7)
+    qtbot.waitUntil(lambda: bool(requeued), timeout=10000)
+    assert requeued == [(True, [7], None)]
+    qtbot.waitUntil(lambda: len(done) == 2, timeout=10000)
+    assert done == ["run-7", "run-7"]
+    qtbot.waitUntil(lambda: not q.is_busy(), timeout=10000)
+
+
 def test_queue_cancel_current(qtbot):
     from clinic_app.gui.processing_queue import ProcessingQueue
 
