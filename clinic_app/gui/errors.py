@@ -13,10 +13,11 @@ import logging
 import sys
 import threading
 import traceback
+from collections.abc import Callable
 from pathlib import Path
 
 from PySide6.QtCore import QObject, Qt, Signal
-from PySide6.QtWidgets import QApplication, QMessageBox, QWidget
+from PySide6.QtWidgets import QApplication, QDialog, QMessageBox, QWidget
 
 from clinic_app.domain.errors import Cancelled, ClinicError
 
@@ -71,6 +72,23 @@ def show_error(parent: QWidget | None, exc: BaseException, title: str = "Clinic 
 
 
 _open_boxes: list[QMessageBox] = []
+
+
+def accept_when_done(dialog: QDialog, action: Callable[[], object]) -> None:
+    """Run a dialog's action; close the dialog when it worked.
+
+    A ClinicError's sentence is shown in the dialog's own `error` label, so the user can
+    correct the field and press OK again; anything else is shown as an error box.
+    """
+    try:
+        action()
+    except ClinicError as exc:
+        dialog.error.setText(exc.user_message)  # type: ignore[attr-defined]
+        return
+    except Exception as exc:  # noqa: BLE001 - shown to the user, never a silent failure
+        show_error(dialog, exc)
+        return
+    dialog.accept()
 
 
 def open_boxes() -> list[QMessageBox]:

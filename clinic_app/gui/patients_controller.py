@@ -15,10 +15,10 @@ from typing import Any
 from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QFileDialog, QListWidgetItem, QMessageBox, QTableWidgetItem
 
-from clinic_app.domain.errors import ClinicError, InvalidInput, ReportError
+from clinic_app.domain.errors import InvalidInput, ReportError
 from clinic_app.domain.ids import stored_id
 from clinic_app.domain.patients import HeightRecord, Patient
-from clinic_app.gui.errors import show_error
+from clinic_app.gui.errors import accept_when_done, show_error
 from clinic_app.gui.patients_view import HeightDialog, PatientDialog, PatientsView
 from clinic_app.gui.worker import TaskHandle, run_task
 
@@ -194,16 +194,9 @@ class PatientsController(QObject):
         return d
 
     def _accept_patient(self, d: PatientDialog) -> None:
-        try:
-            self.create_patient(d.code.text(), d.role.currentData(), d.birth.text().strip(),
-                                d.sex.currentData(), d.notes.toPlainText())
-        except ClinicError as exc:
-            d.error.setText(exc.user_message)
-            return
-        except Exception as exc:  # noqa: BLE001
-            show_error(d, exc)
-            return
-        d.accept()
+        accept_when_done(d, lambda: self.create_patient(
+            d.code.text(), d.role.currentData(), d.birth.text().strip(), d.sex.currentData(),
+            d.notes.toPlainText()))
 
     def add_height(self, measured_on: dt.date, height_m: float, source: str = "measured") -> HeightRecord:
         from clinic_app.domain.patients import HeightSource
@@ -241,18 +234,13 @@ class PatientsController(QObject):
         return d
 
     def _accept_height(self, d: HeightDialog, height_id: int | None) -> None:
-        try:
+        def action() -> None:
             if height_id is None:
                 self.add_height(d.measured_on(), d.height_m.value(), d.source.currentData())
             else:
                 self.correct_height(height_id, height_m=d.height_m.value(), measured_on=d.measured_on())
-        except ClinicError as exc:
-            d.error.setText(exc.user_message)
-            return
-        except Exception as exc:  # noqa: BLE001
-            show_error(d, exc)
-            return
-        d.accept()
+
+        accept_when_done(d, action)
 
     def correct_height(self, height_id: int, *, height_m: float | None = None,
                        measured_on: dt.date | None = None) -> HeightRecord:

@@ -16,10 +16,10 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QPixmap
 from PySide6.QtWidgets import QFileDialog, QTableWidgetItem
 
-from clinic_app.domain.errors import ClinicError, InvalidInput
+from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.ids import stored_id
 from clinic_app.domain.sessions import SessionRecording, TherapySession
-from clinic_app.gui.errors import show_error
+from clinic_app.gui.errors import accept_when_done, show_error
 from clinic_app.gui.sessions_view import ImportPreviewDialog, SessionDialog, SessionsView
 
 log = logging.getLogger(__name__)
@@ -167,16 +167,9 @@ class SessionsController(QObject):
         return d
 
     def _accept_session(self, d: SessionDialog) -> None:
-        try:
-            self.create_session(d.therapist.currentData(), cast(dt.date, d.date.date().toPython()),
-                                d.activity.text().strip(), d.notes.toPlainText())
-        except ClinicError as exc:
-            d.error.setText(exc.user_message)
-            return
-        except Exception as exc:  # noqa: BLE001
-            show_error(d, exc)
-            return
-        d.accept()
+        accept_when_done(d, lambda: self.create_session(
+            d.therapist.currentData(), cast(dt.date, d.date.date().toPython()),
+            d.activity.text().strip(), d.notes.toPlainText()))
 
     # --- recordings -------------------------------------------------------------------------
     def load_recordings(self) -> None:
@@ -243,15 +236,8 @@ class SessionsController(QObject):
         return d
 
     def _accept_import(self, d: ImportPreviewDialog, path: str) -> None:
-        try:
-            self.import_recording(path, d.camera.currentText().strip() or None)
-        except ClinicError as exc:
-            d.error.setText(exc.user_message)
-            return
-        except Exception as exc:  # noqa: BLE001
-            show_error(d, exc)
-            return
-        d.accept()
+        accept_when_done(
+            d, lambda: self.import_recording(path, d.camera.currentText().strip() or None))
 
     def import_recording(self, path: str, camera_name: str | None = None) -> SessionRecording:
         from clinic_app.services import records
