@@ -4,10 +4,16 @@ from __future__ import annotations
 
 import datetime as dt
 import enum
+import math
 from dataclasses import dataclass
 
-#: Heights a person in the clinic can have, in metres (a toddler to a very tall adult).
-MIN_HEIGHT_M = 0.45
+from clinic_app.domain.errors import InvalidInput
+
+#: Heights a person in the clinic can have, in metres: a two-year-old (the youngest children in
+#: therapy are about 0.8 m) with margin, to a very tall adult. The one range: records refuse a
+#: height outside it where it is entered, and placement refuses the same range, so nothing
+#: accepted at entry can fail mid-processing.
+MIN_HEIGHT_M = 0.50
 MAX_HEIGHT_M = 2.30
 
 
@@ -51,6 +57,24 @@ class HeightRecord:
     measured_on: dt.date
     height_m: float
     source: HeightSource = HeightSource.MEASURED
+
+
+def check_height_m(value: object, *, advice: str = "give the standing height in metres, e.g. 1.12") -> float:
+    """`value` as a height in metres, or InvalidInput whose sentence names the accepted range.
+
+    A number that reads as centimetres (50-230) gets a hint to divide by 100.
+    """
+    try:
+        h = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise InvalidInput(f"The height {value!r} is not a number; {advice}.") from None
+    if not math.isfinite(h) or not MIN_HEIGHT_M <= h <= MAX_HEIGHT_M:
+        hint = " (it looks like centimetres: divide by 100)" if 100 * MIN_HEIGHT_M <= h <= 100 * MAX_HEIGHT_M else ""
+        raise InvalidInput(
+            f"A height of {h:g} m is outside the accepted {MIN_HEIGHT_M:.2f}-{MAX_HEIGHT_M:.2f} m{hint}; "
+            f"{advice}."
+        )
+    return h
 
 
 def height_on(records: list[HeightRecord], day: dt.date) -> HeightRecord | None:

@@ -42,6 +42,7 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.focal import FocalModel
+from clinic_app.domain.patients import check_height_m
 from clinic_app.domain.processing import PlacementMethod
 from clinic_app.domain.sessions import CameraIntrinsics
 from clinic_app.domain.skeleton import PersonFrame
@@ -50,8 +51,6 @@ from clinic_app.geometry.stature import estimate_stature_m
 
 #: Height used when neither a record nor the body itself gives one (an adult, metres).
 DEFAULT_ADULT_HEIGHT_M = 1.70
-#: Plausible recorded heights (metres): a toddler to a very tall adult.
-MIN_HEIGHT_M, MAX_HEIGHT_M = 0.5, 2.5
 
 
 def box_size_px(box_xyxy: np.ndarray) -> np.ndarray:
@@ -144,11 +143,8 @@ def _check_heights(people: Sequence[PersonFrame], heights_m: Sequence[float | No
             f"{len(heights_m)} heights."
         )
     for h in heights_m:
-        if h is not None and not (MIN_HEIGHT_M <= float(h) <= MAX_HEIGHT_M):
-            raise InvalidInput(
-                f"A recorded height of {float(h):.2f} m is not plausible; enter the height in metres "
-                f"(between {MIN_HEIGHT_M} and {MAX_HEIGHT_M})."
-            )
+        if h is not None:
+            check_height_m(h, advice="correct the person's recorded height (in metres)")
 
 
 def _stack(people: Sequence[PersonFrame], attr: str, width: int) -> np.ndarray:

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import datetime as dt
-import math
 import re
 from typing import Any
 
 from clinic_app.domain.errors import InvalidInput
-from clinic_app.domain.patients import MAX_HEIGHT_M, MIN_HEIGHT_M, HeightSource, Role, Sex
+from clinic_app.domain.patients import HeightSource, Role, Sex, check_height_m
 
 _CODE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,31}$")
 _YEAR_MONTH = re.compile(r"^(\d{4})-(\d{2})$")
@@ -101,18 +100,8 @@ def first_day(year_month: str | None) -> dt.date | None:
 
 
 def height_m(value: Any) -> float:
-    """A height in metres within the range a person in the clinic can have."""
-    try:
-        h = float(value)
-    except (TypeError, ValueError):
-        raise InvalidInput(f"The height {value!r} is not a number; give it in metres, e.g. 1.12.") from None
-    if not math.isfinite(h) or not MIN_HEIGHT_M <= h <= MAX_HEIGHT_M:
-        hint = " (it looks like centimetres: divide by 100)" if 45 <= h <= 230 else ""
-        raise InvalidInput(
-            f"A height of {value} m is outside {MIN_HEIGHT_M:.2f}-{MAX_HEIGHT_M:.2f} m{hint}; "
-            "give the height in metres."
-        )
-    return h
+    """A height in metres within the one range a person in the clinic can have (the domain's)."""
+    return check_height_m(value)
 
 
 def text(value: Any, what: str, max_len: int) -> str:

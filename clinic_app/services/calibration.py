@@ -22,7 +22,7 @@ import numpy as np
 
 from clinic_app.domain.errors import FittingError, InvalidInput, RecordingError
 from clinic_app.domain.focal import FocalModel
-from clinic_app.domain.patients import MAX_HEIGHT_M, MIN_HEIGHT_M
+from clinic_app.domain.patients import check_height_m
 from clinic_app.domain.sessions import CameraIntrinsics
 from clinic_app.domain.skeleton import PersonFrame
 
@@ -45,13 +45,8 @@ class FocalSample:
 
 
 def check_height(height_m: float) -> float:
-    h = float(height_m)
-    if not MIN_HEIGHT_M <= h <= MAX_HEIGHT_M:
-        raise InvalidInput(
-            f"A height of {h:g} m is outside {MIN_HEIGHT_M:.2f}-{MAX_HEIGHT_M:.2f} m; "
-            "enter the standing height in metres (e.g. 1.12)."
-        )
-    return h
+    """A calibration person's standing height, in the one range the records accept."""
+    return check_height_m(height_m, advice="enter the standing height in metres (e.g. 1.12)")
 
 
 def check_depth(depth_m: float) -> float:

@@ -66,7 +66,9 @@ def test_register_measure_session_import(cli):
     ("argv", "message"),
     [
         (["heights", "add", "C017", "112"], "centimetres"),
-        (["heights", "add", "C017", "0.2"], "outside 0.45-2.30"),
+        (["heights", "add", "C017", "0.2"], "outside the accepted 0.50-2.30 m"),
+        # a height that placement would refuse is refused here, at entry, never mid-processing
+        (["heights", "add", "C017", "0.47"], "A height of 0.47 m is outside the accepted 0.50-2.30 m"),
         (["heights", "add", "C017", "1.1", "--date", (dt.date.today() + dt.timedelta(days=2)).isoformat()],
          "in the future"),
         (["patients", "add", "C017", "--role", "child"], "already exists"),

@@ -192,10 +192,23 @@ def test_bad_configuration_is_refused_with_a_sentence(
 def test_bad_heights_are_refused() -> None:
     person = weak_perspective_person(_scaled(1.7), np.array([0, 0, 2.0]), K_640)
     placer = make_placer("metric-height", intrinsics=CameraIntrinsics(500, 500, 320, 240, 640, 480))
-    with pytest.raises(InvalidInput, match="not plausible"):
+    with pytest.raises(InvalidInput, match="centimetres"):
         placer.place([person], [170.0], (640, 480))
     with pytest.raises(InvalidInput, match="one height"):
         placer.place([person], [], (640, 480))
+
+
+def test_placement_accepts_exactly_the_heights_the_records_accept() -> None:
+    """One range: what a record refuses, placement refuses; what it accepts, placement places."""
+    from clinic_app.domain.patients import MAX_HEIGHT_M, MIN_HEIGHT_M
+
+    person = weak_perspective_person(_scaled(1.7), np.array([0, 0, 2.0]), K_640)
+    placer = make_placer("crmh-p", focal_model=PAPER_FOCAL_MODEL)
+    for h in (MIN_HEIGHT_M, MAX_HEIGHT_M):
+        assert np.isfinite(placer.place([person], [h], (640, 480))).all()
+    for h in (0.47, MAX_HEIGHT_M + 0.01):
+        with pytest.raises(InvalidInput, match=f"{MIN_HEIGHT_M:.2f}-{MAX_HEIGHT_M:.2f} m"):
+            placer.place([person], [h], (640, 480))
 
 
 def test_crmh_p_with_the_cameras_focal_for_the_lateral_offsets() -> None:

@@ -82,7 +82,7 @@ def test_wizard_sample_from_real_frame_at_known_depth(window, qtbot):
     v.add_sample_button.click()
     assert "depth of 0 m is outside" in v.sample_status.text()
     assert len(ctl.samples) == 1
-    with pytest.raises(InvalidInput, match="outside 0.45"):
+    with pytest.raises(InvalidInput, match="outside the accepted 0.50"):
         ctl.add_sample(0, 3.0, 3.5)
     assert len(ctl.samples) == 1
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import datetime as dt
 
+import pytest
+
 from clinic_app.services import records
 from tests.conftest import shared_file
 from tests.gui.conftest import screenshot
@@ -54,14 +56,16 @@ def test_heights_add_correct_delete_with_chart(window, qtbot, database):
     screenshot(window, "patients")
 
 
-def test_height_out_of_range_shows_sentence_and_stores_nothing(window, database):
+@pytest.mark.parametrize("height", [2.9, 0.47])
+def test_height_out_of_range_shows_sentence_and_stores_nothing(window, database, height):
     _add_people(window)
     window.patients.select("C017")
     d = window.patients.open_add_height_dialog()
-    d.height_m.setValue(2.9)
+    d.height_m.setValue(height)
     d.buttons.accepted.emit()
     assert d.isVisible()  # stays open for correction
-    assert "height" in d.error.text().lower() and "m" in d.error.text()
+    # the range in the sentence, the same range placement uses
+    assert f"A height of {height:g} m is outside the accepted 0.50-2.30 m" in d.error.text()
     assert len(records.list_heights(database, "C017")) == 2
 
 

@@ -100,8 +100,9 @@ def test_heights_over_time(database, people):
 @pytest.mark.parametrize(
     ("day", "height", "message"),
     [
-        (TODAY, 0.30, "outside 0.45-2.30"),
-        (TODAY, 2.5, "outside 0.45-2.30"),
+        (TODAY, 0.30, "outside the accepted 0.50-2.30 m"),
+        (TODAY, 0.47, "A height of 0.47 m is outside the accepted 0.50-2.30 m"),
+        (TODAY, 2.5, "outside the accepted 0.50-2.30 m"),
         (TODAY, 112, "centimetres"),
         (TODAY, float("nan"), "outside"),
         (TODAY, "tall", "not a number"),
