@@ -74,7 +74,7 @@ def synthetic_session(minutes: float, fps: float, seed: int = 0, progress: float
     """
     import numpy as np
 
-    from clinic_app.domain.skeleton import SkeletonSeries
+    from clinic_app.domain.skeleton import SkeletonSeries, TrackRole
 
     n = int(round(minutes * 60 * fps))
     out = []
@@ -88,7 +88,7 @@ def synthetic_session(minutes: float, fps: float, seed: int = 0, progress: float
             joints, valid = synthetic_person(n, fps, centre=(0.6, 0.0, 2.6), scale=1.0,
                                              seed=seed * 10 + k, lag_s=0.0)
         out.append(SkeletonSeries(
-            run_id=None, track_id=k + 1, role=role, convention="blazepose33",
+            run_id=None, track_id=k + 1, role=TrackRole(role), convention="blazepose33",
             frames=np.arange(n, dtype=np.int32), joints_3d=joints,
             keypoints_2d=np.zeros((n, 33, 2), np.float32),
             confidences=np.where(valid[:, None], 0.9, 0.0).astype(np.float32)

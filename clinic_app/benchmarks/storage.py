@@ -93,7 +93,7 @@ def _recording(db, frame_count: int, fps: float) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    from clinic_app.domain.skeleton import TrackChunk
+    from clinic_app.domain.skeleton import TrackChunk, TrackRole
     from clinic_app.persistence.database import open_database
     from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
 
@@ -115,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
         for start in range(0, frames, args.chunk_frames):
             stop = min(start + args.chunk_frames, frames)
             chunks = [
-                TrackChunk(track_id=k, role=("child", "therapist")[k % 2], role_cue="suit",
+                TrackChunk(track_id=k, role=(TrackRole.CHILD, TrackRole.THERAPIST)[k % 2], role_cue="suit",
                            convention="blazepose33", **motion.chunk(start, stop, args.fps))
                 for k, motion in enumerate(people)
             ]

@@ -10,10 +10,11 @@ import argparse
 
 from clinic_app.cli._db import add_json, open_db
 from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.skeleton import TrackRole
 
 COLUMNS = ["track_id", "role", "role_cue", "frames_valid", "manual_role", "convention"]
 HEADERS = ["track", "role", "cue", "frames", "manual", "skeleton"]
-ROLE_CHOICES = ("child", "therapist", "unknown", "auto")
+ROLE_CHOICES = (*(r.value for r in TrackRole), "auto")
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -11,6 +11,29 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from clinic_app.domain.errors import InvalidInput
+
+
+class TrackRole(enum.StrEnum):
+    """Who a tracked person is in a run: the patients' roles, a bystander, or not yet decided.
+
+    A string enum, so stored values and JSON stay the plain words ("child", ...).
+    """
+
+    CHILD = "child"
+    THERAPIST = "therapist"
+    OTHER = "other"  # someone else in view: a parent, a second adult, a bystander
+    UNKNOWN = "unknown"  # no cue decided, nobody said
+
+    @classmethod
+    def parse(cls, value: object) -> TrackRole:
+        """`value` as a role, or InvalidInput naming the roles a person can have."""
+        try:
+            return cls(str(value).strip().lower())
+        except ValueError:
+            names = ", ".join(r.value for r in cls)
+            raise InvalidInput(f"A person's role must be one of {names}, not {value!r}.") from None
+
 
 class RoleCue(enum.StrEnum):
     """What decided a track's role."""
@@ -66,7 +89,7 @@ class SkeletonSeries:
 
     run_id: int | None
     track_id: int
-    role: str  # "child" | "therapist" | "unknown"
+    role: TrackRole
     convention: str
     frames: np.ndarray  # (N,) int32 frame indices
     joints_3d: np.ndarray  # (N, J, 3) float32
@@ -95,7 +118,7 @@ class TrackChunk:
     """
 
     track_id: int
-    role: str
+    role: TrackRole
     role_cue: str
     convention: str
     frames: np.ndarray  # (n,) int32
@@ -113,9 +136,9 @@ class TrackInfo:
 
     run_id: int
     track_id: int
-    role: str
+    role: TrackRole
     role_cue: str
     convention: str
     frames_valid: int
     filtered: bool = False
-    manual_role: str | None = None
+    manual_role: TrackRole | None = None

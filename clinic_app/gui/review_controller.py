@@ -21,7 +21,7 @@ from PySide6.QtWidgets import QMenu
 from clinic_app.domain.errors import InvalidInput, NotFound, RecordingError
 from clinic_app.domain.ids import stored_id
 from clinic_app.domain.sessions import SessionRecording
-from clinic_app.domain.skeleton import SkeletonSeries
+from clinic_app.domain.skeleton import SkeletonSeries, TrackRole
 from clinic_app.gui.errors import show_error
 from clinic_app.gui.frame_decoder import FrameDecoder
 from clinic_app.gui.review_view import ReviewView
@@ -210,7 +210,7 @@ class ReviewController(QObject):
     def _ask_role(self, track_id: int, global_pos: QPointF) -> None:
         menu = QMenu(self.view)
         menu.setToolTip("Store who this person is for the whole track")
-        for role in ("child", "therapist"):
+        for role in (TrackRole.CHILD, TrackRole.THERAPIST):
             act = menu.addAction(f"This is the {ROLE_LABELS[role].lower()}")
             act.triggered.connect(lambda _c=False, r=role: self.set_role(track_id, r))
         menu.popup(global_pos.toPoint())
@@ -225,7 +225,7 @@ class ReviewController(QObject):
         except Exception as exc:  # noqa: BLE001
             show_error(self.view, exc)
             return
-        self.series = [replace(s, role=role, role_cue="manual") if s.track_id == track_id else s
+        self.series = [replace(s, role=TrackRole.parse(role), role_cue="manual") if s.track_id == track_id else s
                        for s in self.series]
         self._update_coverage()
         self.show_frame(self.current)

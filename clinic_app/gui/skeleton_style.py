@@ -8,13 +8,17 @@ from __future__ import annotations
 
 from PySide6.QtGui import QColor
 
+from clinic_app.domain.skeleton import TrackRole
+
 ROLE_COLOURS: dict[str, QColor] = {
-    "child": QColor(230, 126, 34),  # orange
-    "therapist": QColor(41, 128, 185),  # blue, like the suit
-    "unknown": QColor(149, 165, 166),  # grey
+    TrackRole.CHILD: QColor(230, 126, 34),  # orange
+    TrackRole.THERAPIST: QColor(41, 128, 185),  # blue, like the suit
+    TrackRole.OTHER: QColor(142, 68, 173),  # purple: someone else in view
+    TrackRole.UNKNOWN: QColor(149, 165, 166),  # grey
 }
 
-ROLE_LABELS = {"child": "Child", "therapist": "Therapist", "unknown": "Not decided"}
+ROLE_LABELS: dict[str, str] = {TrackRole.CHILD: "Child", TrackRole.THERAPIST: "Therapist",
+               TrackRole.OTHER: "Someone else", TrackRole.UNKNOWN: "Not decided"}
 
 BLAZEPOSE33_BONES: tuple[tuple[int, int], ...] = (
     (0, 1), (1, 2), (2, 3), (3, 7), (0, 4), (4, 5), (5, 6), (6, 8), (9, 10),

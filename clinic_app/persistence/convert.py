@@ -11,7 +11,7 @@ from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.patients import HeightRecord, HeightSource, Patient, Role, Sex
 from clinic_app.domain.processing import PlacementMethod, ProcessingRun, RunStatus
 from clinic_app.domain.sessions import Camera, CameraIntrinsics, SessionRecording, TherapySession
-from clinic_app.domain.skeleton import RoleCue, TrackInfo
+from clinic_app.domain.skeleton import RoleCue, TrackInfo, TrackRole
 from clinic_app.persistence import models as m
 
 
@@ -124,12 +124,12 @@ def track(row: m.TrackRow) -> TrackInfo:
     return TrackInfo(
         run_id=row.run_id,
         track_id=row.track_id,
-        role=manual or row.role,
+        role=TrackRole(manual or row.role),
         role_cue=RoleCue.MANUAL.value if manual else row.role_cue,
         convention=row.convention,
         frames_valid=int(row.frames_valid),
         filtered=bool(row.has_filtered),
-        manual_role=manual,
+        manual_role=TrackRole(manual) if manual else None,
     )
 
 

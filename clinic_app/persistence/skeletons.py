@@ -10,7 +10,7 @@ from sqlalchemy import delete, select
 from sqlalchemy.orm import Session
 
 from clinic_app.domain.errors import DatabaseError, InvalidInput, NotFound
-from clinic_app.domain.skeleton import RoleCue, SkeletonSeries, TrackChunk, TrackInfo
+from clinic_app.domain.skeleton import RoleCue, SkeletonSeries, TrackChunk, TrackInfo, TrackRole
 from clinic_app.persistence import audit, codec, convert
 from clinic_app.persistence import models as m
 from clinic_app.persistence.runs import resume_state_json, run_row
@@ -18,8 +18,8 @@ from clinic_app.persistence.runs import resume_state_json, run_row
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
 
-#: Roles a track can be given (the domain's patient roles plus "unknown").
-TRACK_ROLES = ("child", "therapist", "unknown")
+#: Roles a track can be given, as stored (the domain's TrackRole).
+TRACK_ROLES = tuple(r.value for r in TrackRole)
 
 
 def _validated(chunk: TrackChunk, frame_start: int, frame_stop: int) -> codec.ChunkArrays:

@@ -32,10 +32,10 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.patients import Role
-from clinic_app.domain.skeleton import PersonFrame, RoleCue
+from clinic_app.domain.skeleton import PersonFrame, RoleCue, TrackRole
 from clinic_app.pose.tracking import torso_hsv
 
-UNKNOWN_ROLE = "unknown"
+UNKNOWN_ROLE = TrackRole.UNKNOWN.value
 _STATE_VERSION = 3
 _MAX_GEOMETRY_SAMPLES = 3000  # per track: enough for medians, a bounded resume state
 

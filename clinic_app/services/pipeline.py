@@ -19,7 +19,7 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput, RecordingError
 from clinic_app.domain.processing import ProcessingRun
-from clinic_app.domain.skeleton import PersonFrame, TrackChunk
+from clinic_app.domain.skeleton import PersonFrame, RoleCue, TrackChunk, TrackRole
 from clinic_app.domain.task import TaskContext
 from clinic_app.pose.filtering import StreamFilter, gap_may_be_filled
 from clinic_app.pose.roles import RoleAssigner
@@ -228,10 +228,10 @@ class Pipeline:
         chunks: list[TrackChunk] = []
         for tid in sorted(per_track):
             d = per_track[tid]
-            role, cue = decided.get(tid, ("unknown", "unknown"))
+            role, cue = decided.get(tid, (TrackRole.UNKNOWN, RoleCue.UNKNOWN))
             joints = np.stack(d["joints"]).astype(np.float32)
             raw = TrackChunk(
-                track_id=tid, role=role, role_cue=cue, convention=self.estimator.convention,
+                track_id=tid, role=TrackRole(role), role_cue=cue, convention=self.estimator.convention,
                 frames=np.asarray(d["frames"], np.int32), joints_3d=joints,
                 keypoints_2d=np.stack(d["kp"]).astype(np.float32),
                 confidences=np.stack(d["conf"]).astype(np.float32),

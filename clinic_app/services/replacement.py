@@ -17,7 +17,6 @@ recording, so they show the corrected placement at once.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -27,7 +26,7 @@ from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.ids import stored_id
 from clinic_app.domain.processing import ProcessingRun, RunStatus
 from clinic_app.domain.sessions import CameraIntrinsics
-from clinic_app.domain.skeleton import PersonFrame, SkeletonSeries, TrackChunk
+from clinic_app.domain.skeleton import PersonFrame, SkeletonSeries, TrackChunk, TrackRole
 from clinic_app.domain.task import TaskContext
 
 if TYPE_CHECKING:
@@ -93,7 +92,7 @@ def replace_series(series: SkeletonSeries, placer: Any, height_m: float | None,
     return dataclasses.replace(series, joints_3d=joints, valid=valid)
 
 
-def _chunk(series: SkeletonSeries, lo: int, hi: int, role: str, cue: str) -> TrackChunk | None:
+def _chunk(series: SkeletonSeries, lo: int, hi: int, role: TrackRole, cue: str) -> TrackChunk | None:
     sel = (series.frames >= lo) & (series.frames < hi)
     if not sel.any():
         return None
@@ -183,10 +182,7 @@ def set_roles_and_replace(db: Database, run_id: int, roles: dict[int, str | None
     """
     from clinic_app.persistence.repositories import SkeletonRepository
 
-    allowed = {"child", "therapist", "unknown", None}
-    bad: Sequence[str | None] = [r for r in roles.values() if r not in allowed]
-    if bad:
-        raise InvalidInput(f"A role must be child, therapist or unknown, not {bad[0]!r}.")
+    roles = {k: None if r is None else TrackRole.parse(r) for k, r in roles.items()}
     _finished(db, run_id)
     skeletons = SkeletonRepository(db)
     known = {t.track_id for t in skeletons.tracks(run_id)}
