@@ -58,3 +58,20 @@ def test_console_script_help_runs():
     cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "clinic_app"]
     result = subprocess.run([*cmd, "--help"], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0 and "patients" in result.stdout and "db" in result.stdout
+
+
+def test_every_file_the_application_writes_goes_through_the_atomic_helper():
+    """No second copy of write-to-temp-then-rename, no umask changes, no bare file writes."""
+    import re
+
+    pattern = re.compile(r"os\.umask\(|os\.replace\(|os\.rename\(|mkstemp\(|NamedTemporaryFile\("
+                         r"|\.write_text\(|\.write_bytes\(|shutil\.copy|open\([^)]*['\"][wa]b?['\"]")
+    offenders = []
+    for path in sorted((REPO_ROOT / "clinic_app").rglob("*.py")):
+        rel = path.relative_to(REPO_ROOT).as_posix()
+        if rel in ("clinic_app/io/atomic.py", "clinic_app/benchmarks/pose.py"):
+            continue  # the helper itself; a benchmark's scratch video in a temporary folder
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if pattern.search(line):
+                offenders.append(f"{rel}:{n}: {line.strip()}")
+    assert not offenders, "write files with clinic_app.io.atomic:\n" + "\n".join(offenders)

@@ -129,11 +129,17 @@ class JointConvention:
                     pairs.append((i, other))
         return tuple(pairs)
 
+    @cache  # noqa: B019 - conventions are module-level singletons
     def mirror_permutation(self) -> np.ndarray:
-        """Index array p such that joints[..., p, :] swaps every left joint with its right."""
+        """Index array p such that joints[..., p, :] swaps every left joint with its right.
+
+        The one source of left/right mirroring for every convention (swap repair, tracking,
+        duplicate detection); read-only, shared by all callers.
+        """
         perm = np.arange(self.num_joints)
         for left, right in self.left_right_pairs:
             perm[left], perm[right] = right, left
+        perm.setflags(write=False)
         return perm
 
     @cache  # noqa: B019 - conventions are module-level singletons

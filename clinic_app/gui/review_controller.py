@@ -28,6 +28,7 @@ from clinic_app.gui.review_view import ReviewView
 from clinic_app.gui.skeleton3d_view import PersonPose3D
 from clinic_app.gui.skeleton_style import ROLE_LABELS
 from clinic_app.gui.video_view import Overlay2D
+from clinic_app.io.atomic import atomic_path
 
 log = logging.getLogger(__name__)
 
@@ -263,7 +264,11 @@ class ReviewController(QObject):
                                                    f"frame_{self.current + 1}.png", "PNG (*.png)")
             if not path:
                 return None
-        if not self.view.grab().save(path, "PNG"):
+        try:
+            with atomic_path(path) as tmp:  # whole or not at all, like every file we write
+                if not self.view.grab().save(str(tmp), "PNG"):
+                    raise OSError("Qt could not write the PNG")
+        except OSError:
             show_error(self.view, RecordingError(f"The picture could not be written to {path}; "
                                                  "choose a folder you can write to."))
             return None

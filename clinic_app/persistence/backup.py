@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 from sqlalchemy.engine import make_url
 
 from clinic_app.domain.errors import DatabaseError, InvalidInput
+from clinic_app.io.atomic import atomic_path
 
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
@@ -65,15 +66,14 @@ def backup_database(db: Database, destination: str | os.PathLike[str], *,
         raise InvalidInput(f"{dest} already exists; choose a new file name or pass --overwrite.")
     if not dest.parent.is_dir():
         raise InvalidInput(f"The folder {dest.parent} does not exist.")
-    partial = dest.with_name(dest.name + ".partial")
     try:
-        _copy(source, partial)
-        os.replace(partial, dest)
+        with atomic_path(dest) as partial:
+            try:
+                _copy(source, partial)
+            finally:
+                partial.with_name(partial.name + "-journal").unlink(missing_ok=True)
     except sqlite3.Error as exc:
         raise DatabaseError(f"The backup to {dest} failed: {exc}.", details=repr(exc)) from exc
-    finally:
-        for leftover in (partial, partial.with_name(partial.name + "-journal")):
-            leftover.unlink(missing_ok=True)
     return dest
 
 

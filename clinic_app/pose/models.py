@@ -12,7 +12,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -21,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from clinic_app.domain.errors import InvalidInput, ModelFilesMissing
+from clinic_app.io.atomic import atomic_write, write_bytes, write_text
 
 WHEEL_PACKAGE = "mediapipe"
 WHEEL_VERSION = "0.10.14"
@@ -160,27 +160,21 @@ def _extract(wheel: Path, target: Path) -> dict[str, Path]:
                     f"{WHEEL_PACKAGE}=={WHEEL_VERSION}."
                 )
             digest = hashlib.sha256()
-            fd, tmp_name = tempfile.mkstemp(prefix=f".{name}.", dir=target)
-            tmp = Path(tmp_name)
-            try:
-                with os.fdopen(fd, "wb") as out, archive.open(spec.wheel_path) as src:
-                    while block := src.read(1 << 20):
-                        digest.update(block)
-                        out.write(block)
+            # renamed into place only once its sha256 is right: an exception discards it
+            with atomic_write(target / name, "wb") as out, archive.open(spec.wheel_path) as src:
+                while block := src.read(1 << 20):
+                    digest.update(block)
+                    out.write(block)
                 if digest.hexdigest() != spec.sha256:
                     raise InvalidInput(
                         f"{spec.wheel_path} in {wheel.name} is not the expected file "
                         f"(sha256 differs); use the wheel {WHEEL_PACKAGE}=={WHEEL_VERSION}.",
                         details=f"expected {spec.sha256}, found {digest.hexdigest()}",
                     )
-                os.chmod(tmp, 0o644)
-                os.replace(tmp, target / name)
-            finally:
-                tmp.unlink(missing_ok=True)
             installed[name] = target / name
         license_member = f"{WHEEL_PACKAGE}-{WHEEL_VERSION}.dist-info/LICENSE"
         if license_member in names:  # the Apache-2.0 text the files are distributed under
-            (target / "LICENSE-mediapipe.txt").write_bytes(archive.read(license_member))
+            write_bytes(target / "LICENSE-mediapipe.txt", archive.read(license_member))
     return installed
 
 
@@ -214,7 +208,7 @@ def _write_notice(target: Path) -> None:
         for name in _NOTICE_FILES:
             src = checkout / name
             if src.is_file() and not (name.startswith("LICENSE") and (target / name).is_file()):
-                shutil.copyfile(src, target / name)
+                write_bytes(target / name, src.read_bytes())
     if not (target / "MANIFEST.json").is_file():
         manifest = {
             "source": {"package": WHEEL_PACKAGE, "version": WHEEL_VERSION},
@@ -223,9 +217,10 @@ def _write_notice(target: Path) -> None:
                 for n, f in MODEL_FILES.items()
             },
         }
-        (target / "MANIFEST.json").write_text(json.dumps(manifest, indent=2) + "\n")
+        write_text(target / "MANIFEST.json", json.dumps(manifest, indent=2) + "\n")
     if not (target / "NOTICE").is_file():
-        (target / "NOTICE").write_text(
+        write_text(
+            target / "NOTICE",
             f"pose_detection.tflite and pose_landmark_full.tflite come unmodified from the PyPI "
             f"wheel {WHEEL_PACKAGE}=={WHEEL_VERSION} (The MediaPipe Authors, Google LLC), "
             "licensed under the Apache License, Version 2.0: "

@@ -31,7 +31,7 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.skeleton import PersonFrame
-from clinic_app.pose.tracking import flip_permutation, left_right_pairs, repair_swap
+from clinic_app.pose.tracking import mirror_permutation, repair_swap
 
 _CONF_MIN = 0.3
 _TORSO = ("shoulder", "hip")
@@ -114,7 +114,7 @@ class SwapRepair:
                       until: int | None) -> int:
         n = np.asarray(seq[0][1].keypoints_2d).shape[0]
         pairs = _torso_pairs(self.convention, n)
-        perm = flip_permutation(left_right_pairs(self.convention, n), n)
+        perm = mirror_permutation(self.convention, n)
         m = np.array([orientation(p, pairs) for _, p in seq])
         clear = np.isfinite(m) & (np.abs(m) > self.min_orientation)
         index = np.array([i for i, _ in seq], np.int64)

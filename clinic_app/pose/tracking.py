@@ -30,13 +30,8 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.skeleton import PersonFrame
+from clinic_app.geometry.conventions import JointConvention, get_convention
 
-#: Left/right joint pairs of the BlazePose 33-landmark convention (used when the geometry
-#: core's convention table does not list the convention).
-_BLAZEPOSE33_PAIRS = (
-    (1, 4), (2, 5), (3, 6), (7, 8), (9, 10), (11, 12), (13, 14), (15, 16), (17, 18),
-    (19, 20), (21, 22), (23, 24), (25, 26), (27, 28), (29, 30), (31, 32),
-)
 #: Shoulders and hips of blazepose33: the torso whose colours identify a person.
 TORSO_JOINTS = (11, 12, 23, 24)
 
@@ -44,28 +39,21 @@ _CONF_MIN = 0.3  # a joint below this confidence is not used for matching or swa
 _STATE_VERSION = 1
 
 
+def _convention(convention: str, n_joints: int) -> JointConvention:
+    conv = get_convention(convention)
+    if conv.num_joints != n_joints:
+        raise InvalidInput(f"A {convention} skeleton has {conv.num_joints} joints, not {n_joints}.")
+    return conv
+
+
 def left_right_pairs(convention: str, n_joints: int) -> tuple[tuple[int, int], ...]:
-    """The left/right joint index pairs of a convention (from clinic_app.geometry if known)."""
-    try:
-        from clinic_app.geometry.conventions import get_convention
-
-        conv = get_convention(convention)
-        pairs = getattr(conv, "left_right_pairs", None) or getattr(conv, "lr_pairs", None)
-        if pairs:
-            return tuple((int(a), int(b)) for a, b in pairs)
-    except (ImportError, KeyError, InvalidInput):
-        pass
-    if convention == "blazepose33" or n_joints == 33:
-        return _BLAZEPOSE33_PAIRS
-    raise InvalidInput(f"No left/right joint pairs are known for the convention {convention}.")
+    """The (left, right) joint index pairs of a convention (clinic_app.geometry's table)."""
+    return _convention(convention, n_joints).left_right_pairs
 
 
-def flip_permutation(pairs: tuple[tuple[int, int], ...], n_joints: int) -> np.ndarray:
-    """Index array that exchanges each left joint with its right partner."""
-    perm = np.arange(n_joints)
-    for a, b in pairs:
-        perm[a], perm[b] = b, a
-    return perm
+def mirror_permutation(convention: str, n_joints: int) -> np.ndarray:
+    """Index array that exchanges each left joint with its right partner (the convention's)."""
+    return _convention(convention, n_joints).mirror_permutation()
 
 
 def repair_swap(person: PersonFrame, perm: np.ndarray) -> None:
@@ -213,7 +201,7 @@ class Tracker:
 
     def _permutation(self, n_joints: int) -> np.ndarray:
         if self._perm is None or self._perm.shape[0] != n_joints:
-            self._perm = flip_permutation(left_right_pairs(self.convention, n_joints), n_joints)
+            self._perm = mirror_permutation(self.convention, n_joints)
         return self._perm
 
     # -- matching ---------------------------------------------------------------------

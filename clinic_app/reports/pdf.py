@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from pathlib import Path
 
 from clinic_app.domain.errors import ReportError
+from clinic_app.io.atomic import atomic_path
 from clinic_app.metrics.catalogue import REPORT_KEYS, measure_def
 from clinic_app.reports import i18n
 from clinic_app.reports.model import PAPER_SIZES, ReportData
@@ -41,13 +41,6 @@ def register_fonts() -> None:
 
     addMapping(FONT, 0, 0, FONT)
     addMapping(FONT, 1, 0, FONT_BOLD)
-
-
-def _file_mode() -> int:
-    """The mode an ordinary new file gets (mkstemp's private 0600 would hide the report)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
 
 
 def fmt(lang: str, value: float | None, unit: str = "") -> str:
@@ -347,18 +340,11 @@ def write_report_pdf(data: ReportData, path: str | os.PathLike[str]) -> Path:
     if snaps:
         story += [PageBreak(), *snaps]
     story += [PageBreak(), *_methods(data, st, width)]
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.stem}-", suffix=".pdf.part", dir=target.parent)
-    os.close(fd)
-    try:
+    with atomic_path(target) as tmp:
         doc = SimpleDocTemplate(
-            tmp, pagesize=pagesize, leftMargin=margin, rightMargin=margin, topMargin=margin,
+            str(tmp), pagesize=pagesize, leftMargin=margin, rightMargin=margin, topMargin=margin,
             bottomMargin=margin, title=f"{i18n.text(data.lang, 'title')} - {data.child_code}",
             author="clinic_app", subject=data.child_code)
         footer = f"{data.child_code} - {i18n.text(data.lang, 'title')}"
         doc.build(story, canvasmaker=_numbered_canvas(data.lang, footer))
-        os.chmod(tmp, _file_mode())
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return target

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import csv
 import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from clinic_app.domain.errors import InvalidInput, NotFound
+from clinic_app.io.atomic import atomic_write
 
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
@@ -40,23 +40,17 @@ def export_run_csv(db: Database, run_id: int, path: str | os.PathLike[str], *,
         what = "filtered skeletons" if filtered else "skeletons"
         raise NotFound(f"Run {run_id} has no {what} stored yet; process the recording first.")
     rows = 0
-    fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=".csv", dir=target.parent)
-    try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(HEADER)
-            for s in sorted(series, key=lambda s: s.track_id):
-                names = get_convention(s.convention).joints
-                times = s.times_s
-                for k in np.flatnonzero(s.valid):
-                    frame, t = int(s.frames[k]), f"{times[k]:.4f}"
-                    for j, name in enumerate(names):
-                        x, y, z = (float(v) for v in s.joints_3d[k, j])
-                        writer.writerow((frame, t, s.track_id, s.role, name, f"{x:.5f}",
-                                         f"{y:.5f}", f"{z:.5f}", f"{float(s.confidences[k, j]):.4f}"))
-                        rows += 1
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_write(target, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(HEADER)
+        for s in sorted(series, key=lambda s: s.track_id):
+            names = get_convention(s.convention).joints
+            times = s.times_s
+            for k in np.flatnonzero(s.valid):
+                frame, t = int(s.frames[k]), f"{times[k]:.4f}"
+                for j, name in enumerate(names):
+                    x, y, z = (float(v) for v in s.joints_3d[k, j])
+                    writer.writerow((frame, t, s.track_id, s.role, name, f"{x:.5f}",
+                                     f"{y:.5f}", f"{z:.5f}", f"{float(s.confidences[k, j]):.4f}"))
+                    rows += 1
     return rows

@@ -19,7 +19,6 @@ import json
 import logging
 import math
 import os
-import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,6 +29,7 @@ from clinic_app.domain.processing import ProcessingRun
 from clinic_app.domain.sessions import SessionRecording, TherapySession
 from clinic_app.domain.skeleton import TrackInfo
 from clinic_app.domain.task import TaskContext
+from clinic_app.io.atomic import atomic_write
 from clinic_app.metrics.catalogue import PERSON_MEASURES, SESSION_MEASURES, measure_def
 from clinic_app.metrics.session_measures import (
     MEASURES_VERSION,
@@ -268,18 +268,9 @@ def write_csv(results: Sequence[RecordingMeasures], path: str | os.PathLike[str]
     rows = flat_rows(results)
     columns = [*ID_COLUMNS, *measure_columns()]
     header = [f"{c} [{column_unit(c)}]" if column_unit(c) else c for c in columns]
-    fd, tmp = tempfile.mkstemp(prefix=".measures-", suffix=".csv", dir=target.parent)
-    try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(header)
-            for row in rows:
-                writer.writerow(["" if row[c] is None else row[c] for c in columns])
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)  # an ordinary file, not mkstemp's private 0600
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_write(target, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(header)
+        for row in rows:
+            writer.writerow(["" if row[c] is None else row[c] for c in columns])
     return target

@@ -13,7 +13,6 @@ import dataclasses
 import json
 import logging
 import os
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +20,7 @@ from typing import Any
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.processing import PlacementMethod
+from clinic_app.io.atomic import atomic_write
 
 log = logging.getLogger(__name__)
 
@@ -189,14 +189,8 @@ def save_settings(settings: AppSettings, path: Path | None = None) -> Path:
     """Write atomically (temporary file + rename): a crash never leaves half a settings file."""
     path = path or settings_path()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".settings.", suffix=".json", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(to_dict(settings), fh, indent=2)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_write(path, "w") as fh:
+        json.dump(to_dict(settings), fh, indent=2)
     return path
 
 

@@ -9,10 +9,10 @@ import pytest
 
 from clinic_app.domain.skeleton import PersonFrame
 from clinic_app.pose.swaps import SwapRepair, orientation
-from clinic_app.pose.tracking import flip_permutation, left_right_pairs
+from clinic_app.pose.tracking import left_right_pairs, mirror_permutation
 
 J = 33
-PERM = flip_permutation(left_right_pairs("blazepose33", J), J)
+PERM = mirror_permutation("blazepose33", J)
 
 
 def _person(facing: float, track_id: int = 0, swapped: bool = False) -> PersonFrame:

@@ -10,12 +10,12 @@ from clinic_app.domain.skeleton import PersonFrame
 from clinic_app.pose.tracking import (
     Tracker,
     TrackerParams,
-    flip_permutation,
     left_right_pairs,
+    mirror_permutation,
 )
 
 J = 33
-PERM = flip_permutation(left_right_pairs("blazepose33", J), J)
+PERM = mirror_permutation("blazepose33", J)
 
 
 def _template() -> np.ndarray:

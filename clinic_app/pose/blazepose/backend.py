@@ -34,6 +34,7 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.skeleton import PersonFrame
+from clinic_app.geometry.conventions import get_convention
 from clinic_app.geometry.weak_perspective import fit_weak_perspective
 from clinic_app.pose.blazepose.detector import Detection, PoseDetector, Window
 from clinic_app.pose.blazepose.landmarks import (
@@ -53,10 +54,7 @@ MIN_REGION_PX = 8.0
 MAX_REGION_FACTOR = 4.0
 
 #: BlazePose 33: each joint's left/right counterpart (nose and mouth centre map to themselves)
-FLIP_INDEX = np.array(
-    [0, 4, 5, 6, 1, 2, 3, 8, 7, 10, 9, 12, 11, 14, 13, 16, 15, 18, 17, 20, 19, 22, 21,
-     24, 23, 26, 25, 28, 27, 30, 29, 32, 31]
-)
+FLIP_INDEX = get_convention("blazepose33").mirror_permutation()
 
 
 @dataclass
