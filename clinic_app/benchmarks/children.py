@@ -1,0 +1,165 @@
+"""`clinic-app bench children`: who is found, and named, on real therapy footage of children.
+
+Each labelled clip (tests/data/people_labels.json: the seven MMASD play-therapy clips, small
+200 x 115 px recordings with furniture, a NAO robot and other adults, and the Pose2Sim clips
+with their bystander) is processed through the whole service into a fresh SQLite file, for a
+session that registers a child (1.10 m) and a therapist (1.70 m), with the clinic's default
+options. The stored raw tracks are scored against the labels (clinic_app.benchmarks.
+people_score): the share of the labelled frames where the child and the therapist are found,
+phantom tracks (longer than 0.5 s and matching no labelled person), duplicate person-frames
+(one person found twice), whether the roles stored by the run, before anyone confirms them,
+are right, and the processing loop's frames per second. Targets (issue "Children on real
+therapy footage"): child >= 90 %, therapist >= 95 %, no phantom, no duplicate, roles right in
+at least 6 of the 7 therapy clips.
+
+Pose2Sim clips are processed at 640 px long side as `bench pose` does; their adults are
+scored in the therapist column (there is no child) and they take no part in the roles count.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from clinic_app.benchmarks.labels import LabelledClip, load_labels
+from clinic_app.benchmarks.people_score import ClipScore, TrackObservation, score_clip, track_boxes
+
+DESCRIPTION = ("children: child/therapist found, phantoms, duplicates, roles and fps on the "
+               "labelled therapy clips")
+
+TARGETS = {"child": 0.90, "therapist": 0.95, "roles_right_of_7": 6}
+POSE2SIM_LONG_SIDE = 640
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--clips", nargs="*", default=None,
+                        help="clip names to run (default: every labelled clip)")
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+
+
+def process_clip(clip: LabelledClip, estimator: dict[str, Any] | None = None,
+                 ) -> tuple[list[TrackObservation], float, int]:
+    """Process `clip` in a fresh database; (raw tracks, loop fps, frames processed)."""
+    from clinic_app.persistence.database import open_database
+    from clinic_app.persistence.repositories import SkeletonRepository
+    from clinic_app.services import records
+    from clinic_app.services.processing import ProcessingOptions, process_recording
+
+    long_side = None if clip.is_therapy else POSE2SIM_LONG_SIDE
+    with tempfile.TemporaryDirectory(prefix="clinic-bench-children-") as tmp:
+        db = open_database(Path(tmp) / "bench.sqlite3")
+        try:
+            records.register_patient(db, "BENCH-C", "child")
+            records.register_patient(db, "BENCH-T", "therapist")
+            records.add_height(db, "BENCH-C", "2024-01-01", 1.10)
+            records.add_height(db, "BENCH-T", "2024-01-01", 1.70)
+            session = records.create_session(db, "BENCH-C", "BENCH-T", "2024-06-01")
+            assert session.id is not None
+            rec = records.import_recording(db, session.id, clip.path())
+            assert rec.id is not None
+            opts = ProcessingOptions(max_long_side=long_side, estimator=dict(estimator or {}))
+            t0 = time.perf_counter()
+            run = process_recording(db, rec.id, options=opts)
+            wall = time.perf_counter() - t0
+            assert run.id is not None
+            repo = SkeletonRepository(db)
+            roles = {info.track_id: info.role for info in repo.tracks(run.id)}
+            tracks = []
+            for series in repo.load_run_series(run.id):  # the raw series, before filtering
+                ok = series.valid
+                tracks.append(TrackObservation(
+                    track_id=series.track_id, role=roles[series.track_id],
+                    frames=series.frames[ok],
+                    boxes=track_boxes(series.keypoints_2d[ok], series.confidences[ok],
+                                      series.boxes[ok]),
+                ))
+        finally:
+            db.dispose()
+    fps = run.fps_measured or (run.frames_done / wall if wall > 0 else 0.0)
+    return tracks, float(fps), int(run.frames_done)
+
+
+def measure(names: list[str] | None = None) -> list[dict[str, Any]]:
+    rows = []
+    for clip in load_labels():
+        if names and clip.name not in names:
+            continue
+        if not clip.path().is_file():
+            raise FileNotFoundError(clip.path())
+        tracks, fps, frames = process_clip(clip)
+        s = score_clip(clip, tracks, frames=frames)
+        rows.append(_row(clip, s, fps))
+    return rows
+
+
+def _row(clip: LabelledClip, s: ClipScore, fps: float) -> dict[str, Any]:
+    def found(role: str) -> tuple[int, int]:
+        ids = [p.id for p in clip.with_role(role) if not p.partial]
+        return sum(s.found[i] for i in ids), sum(s.visible[i] for i in ids)
+
+    adults = ["therapist"] if clip.is_therapy else ["therapist", "other"]
+    t_found = [found(r) for r in adults]
+    return {
+        "clip": clip.name, "therapy": clip.is_therapy, "frames": s.frames,
+        "child_found": found("child")[0], "child_visible": found("child")[1],
+        "therapist_found": sum(a for a, _ in t_found),
+        "therapist_visible": sum(b for _, b in t_found),
+        "found_per_person": {p.id: [s.found[p.id], s.visible[p.id]] for p in clip.people},
+        "phantom_tracks": s.phantom_tracks, "duplicate_frames": s.duplicate_frames,
+        "tracks": s.tracks, "roles": s.roles, "roles_right": s.roles_right,
+        "role_errors": s.role_errors, "fps": fps,
+    }
+
+
+def _pct(a: int, b: int) -> str:
+    return "   -  " if b == 0 else f"{100.0 * a / b:5.1f}%"
+
+
+def print_table(rows: list[dict[str, Any]]) -> None:
+    print(f"{'clip':<13}{'frames':>7}{'child':>9}{'therapist':>11}{'phantoms':>10}"
+          f"{'dupl.':>7}{'tracks':>8}{'roles':>7}{'fps':>7}")
+    for r in rows:
+        roles = "-" if r["roles_right"] is None else ("right" if r["roles_right"] else "wrong")
+        print(f"{r['clip']:<13}{r['frames']:>7}"
+              f"{_pct(r['child_found'], r['child_visible']):>9}"
+              f"{_pct(r['therapist_found'], r['therapist_visible']):>11}"
+              f"{len(r['phantom_tracks']):>10}{r['duplicate_frames']:>7}{r['tracks']:>8}"
+              f"{roles:>7}{r['fps']:>7.1f}")
+    therapy = [r for r in rows if r["therapy"]]
+    for label, group in (("therapy", therapy), ("all", rows)):
+        if not group:
+            continue
+        frames = sum(r["frames"] for r in group)
+        right = sum(1 for r in group if r["roles_right"])
+        judged = sum(1 for r in group if r["roles_right"] is not None)
+        print(f"{'total ' + label:<13}{frames:>7}"
+              f"{_pct(sum(r['child_found'] for r in group), sum(r['child_visible'] for r in group)):>9}"
+              f"{_pct(sum(r['therapist_found'] for r in group), sum(r['therapist_visible'] for r in group)):>11}"
+              f"{sum(len(r['phantom_tracks']) for r in group):>10}"
+              f"{sum(r['duplicate_frames'] for r in group):>7}"
+              f"{sum(r['tracks'] for r in group):>8}"
+              f"{(f'{right}/{judged}' if judged else '-'):>7}"
+              f"{frames / max(1e-9, sum(r['frames'] / max(1e-9, r['fps']) for r in group)):>7.1f}")
+    print(f"targets: child >= {100 * TARGETS['child']:.0f}%, therapist >= "
+          f"{100 * TARGETS['therapist']:.0f}%, no phantom, no duplicate, roles right in >= "
+          f"{TARGETS['roles_right_of_7']} of 7 therapy clips")
+    for r in rows:
+        if r["role_errors"]:
+            print(f"  {r['clip']}: roles: {'; '.join(r['role_errors'])}")
+
+
+def run(args: argparse.Namespace) -> int:
+    rows = measure(args.clips)
+    if args.json:
+        print(json.dumps({"clips": rows, "targets": TARGETS, "cpu_count": os.cpu_count()},
+                         indent=2))
+        return 0
+    print(f"children benchmark: {len(rows)} labelled clips, {os.cpu_count()} CPUs, "
+          f"load average {list(os.getloadavg()) if hasattr(os, 'getloadavg') else None}")
+    print_table(rows)
+    return 0
