@@ -1,7 +1,10 @@
 """`clinic-app tracks list|set-role`: the people tracked in a run and who they are.
 
-A role is decided automatically per track (suit colour, then geometry, see clinic_app.pose.roles);
-`set-role` stores the user's override, which wins over every cue and is audited; `auto` removes it.
+A role is suggested automatically per track (suit colour, stature at a common floor, the
+registered participants, geometry; see clinic_app.pose.roles) with a confidence; `list` shows
+the suggestion, its cue, confidence and evidence beside the role in force. `set-role` stores the
+user's word, which wins over every cue and is audited (`auto` removes it), and places the run's
+people again with their roles' heights as a new run, whose id it prints.
 """
 
 from __future__ import annotations
@@ -12,8 +15,9 @@ from clinic_app.cli._db import add_json, open_db
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.skeleton import TrackRole
 
-COLUMNS = ["track_id", "role", "role_cue", "frames_valid", "manual_role", "convention"]
-HEADERS = ["track", "role", "cue", "frames", "manual", "skeleton"]
+COLUMNS = ["track_id", "role", "suggested_role", "suggested_cue", "role_confidence",
+           "confirmed", "frames_valid", "role_reason"]
+HEADERS = ["track", "role", "suggested", "cue", "confidence", "confirmed", "frames", "evidence"]
 ROLE_CHOICES = (*(r.value for r in TrackRole), "auto")
 
 
@@ -47,10 +51,11 @@ def _number(text: str, what: str, hint: str) -> int:
 def _print(args: argparse.Namespace, tracks: list) -> None:
     from clinic_app.cli._output import print_json, print_table, to_jsonable
 
+    rows = [to_jsonable(t) | {"confirmed": t.confirmed} for t in tracks]
     if args.json:
-        print_json(tracks)
+        print_json(rows)
     else:
-        print_table([to_jsonable(t) for t in tracks], COLUMNS, HEADERS)
+        print_table(rows, COLUMNS, HEADERS)
 
 
 def _list(args: argparse.Namespace) -> int:
@@ -70,18 +75,23 @@ def _set_role(args: argparse.Namespace) -> int:
     repo = SkeletonRepository(open_db(args))
     repo.tracks(run_id)  # "There is no processing run N" before "run N has no track M"
     track = repo.set_manual_role(run_id, track_id, role)
+    new_run = None if args.no_replace else _replace(args, run_id)
     if args.json:
-        _print(args, [track])
+        from clinic_app.cli._output import print_json, to_jsonable
+
+        print_json([to_jsonable(track) | {"confirmed": track.confirmed, "new_run_id": new_run}])
     else:
         what = f"set to {role} by hand" if role else "back to automatic"
         print(f"Run {run_id}, track {track_id}: role {what} (now {track.role}).")
-    if not args.no_replace:
-        _replace(args, run_id)
+        if new_run is not None:
+            print(f"The people of run {run_id} are placed again with their roles' heights as "
+                  f"run {new_run}; reports and review use it.")
     return 0
 
 
-def _replace(args: argparse.Namespace, run_id: int) -> None:
-    """A finished run's people placed again with their roles' heights (a new derived run)."""
+def _replace(args: argparse.Namespace, run_id: int) -> int | None:
+    """A finished run's people placed again with their roles' heights (a new derived run);
+    its id, or None for a run that is not finished (the role is used when it resumes)."""
     import sys
 
     from clinic_app.domain.processing import RunStatus
@@ -92,7 +102,5 @@ def _replace(args: argparse.Namespace, run_id: int) -> None:
     if RunRepository(db).get_run(run_id).status is not RunStatus.DONE:
         print(f"Run {run_id} is not finished; the role is used when it is resumed.",
               file=sys.stderr)
-        return
-    new = replace_with_roles(db, run_id)
-    print(f"The people of run {run_id} are placed again with their roles' heights as run "
-          f"{new.id}; reports and review use it.", file=sys.stderr)
+        return None
+    return replace_with_roles(db, run_id).id

@@ -23,6 +23,7 @@ class TrackRole(enum.StrEnum):
     CHILD = "child"
     THERAPIST = "therapist"
     OTHER = "other"  # someone else in view: a parent, a second adult, a bystander
+    NOT_A_PERSON = "not-a-person"  # the detector's mistake: a robot, a chair, a poster
     UNKNOWN = "unknown"  # no cue decided, nobody said
 
     @classmethod
@@ -41,7 +42,10 @@ class RoleCue(enum.StrEnum):
     MANUAL = "manual"  # a stored override by the user: wins over everything
     SUIT = "suit"  # the therapist's suit colour was seen
     GEOMETRY = "geometry"  # heights vs. floor plane and placed stature
+    STATURE = "stature"  # size beside the others at a common floor, posture told apart
+    REGISTERED = "registered"  # only the child is registered: the main long track is the child
     ONLY_PERSON = "only-person"  # one person in view and one role left
+    SHORT = "short"  # seen too briefly to be a participant
     UNKNOWN = "unknown"
 
 
@@ -100,6 +104,9 @@ class SkeletonSeries:
     fps: float = 30.0
     filtered: bool = False
     role_cue: str = RoleCue.UNKNOWN
+    #: (N,) float32: the factor the backend's root-relative body was multiplied by in each
+    #: frame to give the person their recorded height (1: the backend's size); None: all 1.
+    body_scale: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.frames.shape[0])
@@ -128,6 +135,10 @@ class TrackChunk:
     boxes: np.ndarray  # (n, 4) float32
     valid: np.ndarray  # (n,) bool
     filtered: bool = False
+    #: the factor the backend's root-relative body was multiplied by (to the recorded height)
+    body_scale: float = 1.0
+    role_confidence: float | None = None  # 0..1, how sure the cues were of `role`
+    role_reason: str | None = None  # the evidence, in words
 
 
 @dataclass(frozen=True)
@@ -142,3 +153,14 @@ class TrackInfo:
     frames_valid: int
     filtered: bool = False
     manual_role: TrackRole | None = None
+    #: what the cues suggested (before the user's word), how sure they were (0..1, None for
+    #: runs stored before it was kept) and why, in words
+    suggested_role: TrackRole = TrackRole.UNKNOWN
+    suggested_cue: str = "unknown"
+    role_confidence: float | None = None
+    role_reason: str | None = None
+
+    @property
+    def confirmed(self) -> bool:
+        """The user has said who this person is."""
+        return self.manual_role is not None

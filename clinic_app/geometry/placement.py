@@ -36,7 +36,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -182,6 +182,8 @@ class CrmhPlacer:
     mu: float = 2.0
     name: str = PlacementMethod.CRMH.value
     lateral_focal_px: float | None = None
+    #: The placer leaves the body at the regressor's size (see height_scale).
+    scales_body: ClassVar[bool] = False
 
     def focal_for(
         self, people: Sequence[PersonFrame], heights_m: Sequence[float | None]
@@ -240,6 +242,8 @@ class MetricHeightPlacer:
     stature_ratio: float | None = None
     iterations: int = 3
     name: str = PlacementMethod.METRIC_HEIGHT.value
+    #: The placer scales each frame's body to the recorded height itself.
+    scales_body: ClassVar[bool] = True
 
     def body_scale(
         self, people: Sequence[PersonFrame], heights_m: Sequence[float | None]
@@ -291,19 +295,62 @@ class MetricHeightPlacer:
         return out
 
 
+def height_scale(
+    bodies: np.ndarray,
+    convention: str,
+    height_m: float | None,
+    *,
+    placer: Placer | None = None,
+    ratio: float | None = None,
+) -> float:
+    """The factor that gives one person's backend body their recorded height.
+
+    bodies: (n, J, 3) root-relative joints of one person (metres, the regressor's scale), e.g.
+    one track's frames of one chunk. A body regressor predicts an adult-sized body for a child
+    too (BlazePose's world body reads 1.3-1.5 m for everyone), so under crmh and crmh-p every
+    length, distance and speed of a child would be in adult metres. Scaling the root-relative
+    joints about the root by height_m / stature (the median over the frames of the posture-free
+    bone-chain stature, geometry.stature; one factor for all frames, so the body does not
+    breathe with the regressor's per-frame noise) makes the bones the person's own; the root's
+    translation stays the placement's (eq. 1-2), whose depth already follows the person's
+    height under crmh-p.
+
+    1.0 where there is no height on record, where the stature cannot be read (missing joints),
+    and for a placer that scales the body itself (metric-height: `scales_body`).
+    """
+    if height_m is None or (placer is not None and getattr(placer, "scales_body", False)):
+        return 1.0
+    h = float(height_m)
+    check_height_m(h, advice="correct the person's recorded height (in metres)")
+    arr = np.asarray(bodies, dtype=np.float64)
+    if arr.ndim != 3 or arr.shape[0] == 0:
+        return 1.0
+    try:
+        st = np.asarray(estimate_stature_m(arr, convention, ratio=ratio), np.float64)
+    except InvalidInput:
+        return 1.0
+    st = st[np.isfinite(st) & (st > 0)]
+    return float(h / np.median(st)) if st.size else 1.0
+
+
 def place_joints(
     placer: Placer,
     people: Sequence[PersonFrame],
     heights_m: Sequence[float | None],
     image_size: tuple[int, int],
+    body_scale: Sequence[float] | np.ndarray | None = None,
 ) -> np.ndarray:
     """(N, J, 3) placed joints (camera frame, metres): scaled root-relative body + translation.
 
-    Also stores each person's translation in `PersonFrame.translation`.
+    body_scale: (N,) factors for the root-relative bodies on top of the placer's own (see
+    height_scale); None: the placer's alone. Also stores each person's translation in
+    `PersonFrame.translation`.
     """
     t = placer.place(people, heights_m, image_size)
     scale_fn = getattr(placer, "body_scale", None)
     scale = scale_fn(people, heights_m) if scale_fn is not None else np.ones(len(people))
+    if body_scale is not None:
+        scale = np.asarray(scale, np.float64) * np.asarray(body_scale, np.float64)
     out = []
     for person, ti, si in zip(people, t, scale, strict=True):
         person.translation = ti

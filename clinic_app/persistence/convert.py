@@ -130,6 +130,10 @@ def track(row: m.TrackRow) -> TrackInfo:
         frames_valid=int(row.frames_valid),
         filtered=bool(row.has_filtered),
         manual_role=TrackRole(manual) if manual else None,
+        suggested_role=TrackRole(row.role),
+        suggested_cue=row.role_cue,
+        role_confidence=None if row.role_confidence is None else float(row.role_confidence),
+        role_reason=row.role_reason,
     )
 
 

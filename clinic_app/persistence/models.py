@@ -26,6 +26,7 @@ from sqlalchemy import (
     String,
     Text,
     UniqueConstraint,
+    text,
 )
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
@@ -183,6 +184,10 @@ class TrackRow(Base):
     #: True once a temporally filtered copy of the series exists beside the raw one.
     has_filtered: Mapped[bool] = mapped_column(Boolean, default=False)
     frames_valid: Mapped[int] = mapped_column(Integer, default=0)
+    #: How sure the cues were of the automatic `role` (0..1; None: stored before it existed).
+    role_confidence: Mapped[float | None] = mapped_column(Float)
+    #: The evidence behind the automatic role, in words (e.g. the suit's share of the torso).
+    role_reason: Mapped[str | None] = mapped_column(Text)
 
 
 class SkeletonChunkRow(Base):
@@ -210,6 +215,10 @@ class SkeletonChunkRow(Base):
     dtype: Mapped[str] = mapped_column(String(16), default="float32")
     codec: Mapped[str] = mapped_column(String(16))
     payload: Mapped[bytes] = mapped_column(LargeBinary)
+    #: The factor the backend's root-relative body was multiplied by in this chunk to give the
+    #: person their recorded height (1: the backend's own size); the raw body is the stored
+    #: joints less their pelvis, divided by it (services.replacement).
+    body_scale: Mapped[float] = mapped_column(Float, default=1.0, server_default=text("1.0"))
 
 
 class RunMeasuresRow(Base):

@@ -108,6 +108,9 @@ class SkeletonRepository:
                     )
                 row.role = chunk.role
                 row.role_cue = str(chunk.role_cue)
+                if chunk.role_confidence is not None:
+                    row.role_confidence = float(chunk.role_confidence)
+                    row.role_reason = chunk.role_reason
                 if chunk.filtered:
                     row.has_filtered = True
                 else:
@@ -123,24 +126,30 @@ class SkeletonRepository:
                         dtype="float32",
                         codec=self.codec_name,
                         payload=payload,
+                        body_scale=float(chunk.body_scale),
                     )
                 )
             run.frames_done = frame_stop
             run.resume_state = state
 
-    def update_track_roles(self, run_id: int, roles: Mapping[int, tuple[str, str]]) -> None:
-        """The automatic roles (track_id -> (role, cue)); a manual override still wins on read."""
+    def update_track_roles(self, run_id: int, roles: Mapping[int, tuple[Any, ...]]) -> None:
+        """The automatic roles (track_id -> (role, cue) or (role, cue, confidence 0..1,
+        reason)); a manual override still wins on read."""
         with self.db.session() as s:
             rows = {
                 t.track_id: t for t in s.scalars(select(m.TrackRow).where(m.TrackRow.run_id == run_id))
             }
-            for track_id, (role, cue) in roles.items():
+            for track_id, decision in roles.items():
+                role, cue = decision[0], decision[1]
                 if track_id not in rows:
                     raise NotFound(f"Run {run_id} has no track {track_id}.")
                 if role not in TRACK_ROLES:
                     raise InvalidInput(f"Track role must be one of {', '.join(TRACK_ROLES)}.")
                 rows[track_id].role = role
                 rows[track_id].role_cue = str(RoleCue(cue))
+                if len(decision) >= 4 and decision[2] is not None:
+                    rows[track_id].role_confidence = float(decision[2])
+                    rows[track_id].role_reason = decision[3]
 
     def set_manual_role(self, run_id: int, track_id: int, role: str | None) -> TrackInfo:
         """The user's role for a track (None removes the override); audited for the child."""
@@ -219,12 +228,17 @@ class SkeletonRepository:
                 m.SkeletonChunkRow.codec,
                 m.SkeletonChunkRow.n_frames,
                 m.SkeletonChunkRow.n_joints,
+                m.SkeletonChunkRow.body_scale,
             )
             .where(m.SkeletonChunkRow.track_pk == row.id, m.SkeletonChunkRow.filtered == filtered)
             .order_by(m.SkeletonChunkRow.frame_start)
         ).all()
         arrays = codec.concatenate(
-            [codec.decode(p, c, n, j) for p, c, n, j in chunks], int(row.joint_count)
+            [codec.decode(p, c, n, j) for p, c, n, j, _ in chunks], int(row.joint_count)
+        )
+        scale = np.concatenate(
+            [np.full(n, 1.0 if k is None else k, np.float32) for _, _, n, _, k in chunks]
+            or [np.zeros(0, np.float32)]
         )
         info = convert.track(row)
         return SkeletonSeries(
@@ -241,4 +255,5 @@ class SkeletonRepository:
             fps=float(fps) if fps else 30.0,
             filtered=filtered,
             role_cue=info.role_cue,
+            body_scale=scale,
         )

@@ -1,21 +1,29 @@
-"""Which track is the therapist and which the child, and which cue decided it.
+"""Who each tracked person is, from evidence over the whole track, and how sure that is.
 
-Cues, strongest first (each decision is recorded as a `RoleCue`):
+Cues, strongest first (each decision is a `RoleDecision`: role, cue, confidence 0..1, reason):
 
 1. **manual**: a role the user stored for a track wins over everything.
-2. **suit**: the therapist wears a blue suit. A track whose torso shows enough pixels in the
-   clinic's HSV range (OpenCV ranges, H 0..180; the authors' default [90, 140, 0] to
-   [150, 255, 174]) in enough of its frames is the therapist; the other people are the child.
-3. **geometry**: where no suit is seen, the two recorded heights are tried both ways round on
-   the two main tracks. Each person is placed (with the run's own placer: CRMH-p's f comes
-   from the height, metric-height scales the body to it) under each assignment, and
-   clinic_app.geometry.floor scores it: the spread of the camera-to-floor distances the two
-   people's feet give under one shared floor pitch, plus how far the placed statures are from
-   the records. Feet stay on the floor when a child sits, so the floor term holds in any
-   posture. The assignment with the lower cost wins if it is lower by a clear margin over
-   enough shared frames. (A head-to-body proportion does not separate children from adults:
-   it is not used.)
-4. **only-person**: a single person in view, and the session has only one role to give.
+2. **participants**: a track seen for less than `min_participant_s`, or in under
+   `participant_share` of the frames of the most-seen track, is no participant: it is left
+   `unknown` (cue "short") and blocks no decision.
+3. **suit**: the therapist wears the clinic's suit (Settings; OpenCV HSV). A track whose torso
+   is mostly the suit's colour (a median share of at least `suit_pixel_fraction`) in most of
+   its frames (`suit_frame_ratio`) is the therapist.
+4. **stature**: the participants' upright sizes at a common floor (pose.role_evidence: trunk
+   and head in px over the floor contact's row, so sitting, kneeling and standing people and
+   near and far ones compare). The child is the clearly smallest participant (at most
+   `child_size_ratio` of the largest; a "person" under `min_size_ratio` of it is no child:
+   a robot, a toy). Of the others, the therapist is the adult who most shares the child's
+   posture and is most fully in view (a seated operator or a helper cut by the frame's edge is
+   less so); the rest are "other" (parents, operators, helpers).
+5. **registered**: only the child registered for the session: the main long track is the
+   child, every other participant is "other".
+6. **geometry**: where stature cannot tell and both heights are on record, the heights are
+   tried both ways round on the two main tracks; each person is placed (with the run's own
+   placer) and clinic_app.geometry.floor scores it: the spread of the camera-to-floor
+   distances the feet give under one shared floor pitch, plus how far the placed statures are
+   from the records. The lower cost by a clear margin over enough shared frames wins.
+7. **only-person**: a single participant and one role to give.
 
 Everything else stays `unknown`. The evidence is accumulated frame by frame and kept in a
 plain-JSON state, so a resumed run decides exactly as an uninterrupted one.
@@ -26,19 +34,36 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.patients import Role
 from clinic_app.domain.skeleton import PersonFrame, RoleCue, TrackRole
+from clinic_app.pose import role_evidence as rev
 from clinic_app.pose.tracking import torso_hsv
 
 UNKNOWN_ROLE = TrackRole.UNKNOWN.value
-_STATE_VERSION = 3
+OTHER_ROLE = TrackRole.OTHER.value
+_STATE_VERSION = 4
 _MAX_GEOMETRY_SAMPLES = 3000  # per track: enough for medians, a bounded resume state
+_MAX_SIZE_SAMPLES = 3000
+#: The clinic's suit by default: a saturated blue (OpenCV hue 100-130, i.e. 200-260 degrees).
+#: The authors' published range starts at hue 90, which takes in teal and cyan shirts.
+DEFAULT_SUIT_LOW, DEFAULT_SUIT_HIGH = (100, 140, 30), (130, 255, 200)
 
+
+class RoleDecision(NamedTuple):
+    """One track's role, the cue that decided it, how sure it is (0..1) and why, in words."""
+
+    role: str
+    cue: str
+    confidence: float | None = None
+    reason: str | None = None
+
+
+UNDECIDED = RoleDecision(UNKNOWN_ROLE, RoleCue.UNKNOWN.value, 0.0, "no cue decided")
 
 
 def _tid(person: PersonFrame) -> int:
@@ -47,15 +72,21 @@ def _tid(person: PersonFrame) -> int:
         raise ValueError("a person reached role or chunk handling without a track id")
     return int(person.track_id)
 
+
 @dataclass(frozen=True)
 class RoleParams:
     """The suit's colour range (OpenCV HSV) and how much evidence each cue needs."""
 
-    suit_hsv_low: tuple[int, int, int] = (90, 140, 0)
-    suit_hsv_high: tuple[int, int, int] = (150, 255, 174)
-    suit_pixel_fraction: float = 0.3  # of the torso's pixels, for a frame to show the suit
-    suit_frame_ratio: float = 0.5  # of a track's frames, for the track to be the therapist
-    min_suit_frames: int = 3
+    suit_hsv_low: tuple[int, int, int] = DEFAULT_SUIT_LOW
+    suit_hsv_high: tuple[int, int, int] = DEFAULT_SUIT_HIGH
+    suit_pixel_fraction: float = 0.4  # median share of the torso's pixels in the suit colour
+    suit_frame_ratio: float = 0.6  # of a track's frames, for the track to be the therapist
+    min_suit_frames: int = 5
+    min_participant_s: float = 0.5  # a track seen for less is no participant
+    participant_share: float = 0.2  # ... nor one seen in under this share of the longest's
+    child_size_ratio: float = 0.85  # the child is at most this share of the largest's size
+    min_size_ratio: float = 0.35  # under this share of the largest, not a child (a robot)
+    min_size_frames: int = 5
     geometry_min_frames: int = 10  # sampled frames with both people seen
     geometry_stride: int = 3  # every n-th frame is placed both ways for the geometric cue
     geometry_margin_m: float = 0.05  # the better assignment's cost lower by at least this
@@ -80,29 +111,27 @@ class RoleParams:
 
 def suit_fraction(hsv_pixels: np.ndarray, params: RoleParams) -> float:
     """Fraction of HSV pixels (n, 3) inside the suit range, bounds included (cv2.inRange)."""
-    if hsv_pixels.size == 0:
-        return 0.0
-    lo = np.asarray(params.suit_hsv_low, np.int32)
-    hi = np.asarray(params.suit_hsv_high, np.int32)
-    px = hsv_pixels.astype(np.int32)
-    inside = np.all((px >= lo) & (px <= hi), axis=1)
-    return float(inside.mean())
+    return rev.suit_share(hsv_pixels, params.suit_hsv_low, params.suit_hsv_high)
 
 
 @dataclass
 class _TrackEvidence:
     frames: int = 0  # frames with a readable torso
-    suit_frames: int = 0
+    suit_frames: int = 0  # ... whose torso was mostly the suit's colour
+    suit_share_sum: float = 0.0
     seen: int = 0  # frames the track was present at all
     box_height_px: float = 0.0  # sum over the frames seen, for the mean apparent size
+    #: rows [upright size px, floor row px, feet seen 0/1, posture code, frame height px]
+    sizes: list[list[float]] = field(default_factory=list)
+    postures: dict[str, int] = field(default_factory=dict)  # frame -> posture code, bounded
 
 
 @dataclass
 class RoleAssigner:
     """Accumulates role evidence per track (`observe`) and decides roles (`decide`).
 
-    heights: the recorded height (m) of each role in the session, None if not on record or
-    the role is absent (a session without a therapist registered).
+    heights: the recorded height (m) of each role in the session, None if not on record;
+    the therapist's key is absent when the session has no therapist registered.
     manual: track_id -> role stored by the user.
     """
 
@@ -111,14 +140,16 @@ class RoleAssigner:
     manual: dict[int, str] = field(default_factory=dict)
     placer: Any = None  # clinic_app.geometry.placement.Placer; None: no geometric cue
     convention: str = "blazepose33"
+    fps: float = 30.0
     evidence: dict[int, _TrackEvidence] = field(default_factory=dict)
     #: track -> rows [frame, foot xyz as child, stature as child, foot xyz as therapist,
     #: stature as therapist] (metres, camera frame), every geometry_stride-th frame
     placed: dict[int, list[list[float]]] = field(default_factory=dict)
 
-    def observe(self, people: list[PersonFrame], frame_bgr: np.ndarray | None) -> None:
-        """Add one frame's suit evidence; people carry track ids (Tracker.update) and pixel
-        coordinates of `frame_bgr`."""
+    def observe(self, people: list[PersonFrame], frame_bgr: np.ndarray | None,
+                frame_index: int | None = None) -> None:
+        """Add one frame's evidence; people carry track ids (Tracker.update) and pixel
+        coordinates of `frame_bgr` (whose height the floor rows are measured against)."""
         for person in people:
             if person.track_id is None:
                 continue
@@ -129,9 +160,22 @@ class RoleAssigner:
                 ev.box_height_px += float(box[3] - box[1])
             pixels = None if frame_bgr is None else torso_hsv(person, frame_bgr)
             if pixels is not None and len(pixels) > 0:
+                share = suit_fraction(pixels, self.params)
                 ev.frames += 1
-                if suit_fraction(pixels, self.params) >= self.params.suit_pixel_fraction:
+                ev.suit_share_sum += share
+                if share >= self.params.suit_pixel_fraction:
                     ev.suit_frames += 1
+            height_px = frame_bgr.shape[0] if frame_bgr is not None else None
+            if height_px is None:
+                box_bottom = float(box[3]) if box.shape == (4,) else 0.0
+                height_px = max(1, int(math.ceil(box_bottom)))
+            posture = rev.posture(person)
+            size = rev.size_at_floor(person, int(height_px))
+            if size is not None and len(ev.sizes) < _MAX_SIZE_SAMPLES:
+                upright, floor, feet = size
+                ev.sizes.append([upright, floor, float(feet), float(posture), float(height_px)])
+            if frame_index is not None and len(ev.postures) < _MAX_SIZE_SAMPLES:
+                ev.postures[str(int(frame_index))] = posture
 
     def observe_geometry(self, frame_index: int, people: list[PersonFrame],
                          image_size: tuple[int, int]) -> None:
@@ -163,11 +207,29 @@ class RoleAssigner:
             if len(samples) < _MAX_GEOMETRY_SAMPLES and all(map(math.isfinite, values)):
                 samples.append(values)
 
-    # -- decisions ------------------------------------------------------------------------
-    def _suit_track(self) -> int | None:
+    # -- the evidence, judged over each track ------------------------------------------------
+    def participants(self, exclude: set[int] = frozenset()) -> list[int]:  # type: ignore[assignment]
+        """Tracks seen long enough to be a session's participant, most seen first."""
+        tracks = [t for t in self.evidence if t not in exclude]
+        if not tracks:
+            return []
+        most = max(self.evidence[t].seen for t in self.evidence)
+        need = max(self.params.min_participant_s * self.fps, self.params.participant_share * most)
+        keep = [t for t in tracks if self.evidence[t].seen >= need]
+        return sorted(keep, key=lambda t: (-self.evidence[t].seen, t))
+
+    def suit_evidence(self, tid: int) -> tuple[float, float]:
+        """(share of frames whose torso is mostly suit, mean share of torso pixels)."""
+        ev = self.evidence.get(tid)
+        if ev is None or ev.frames == 0:
+            return 0.0, 0.0
+        return ev.suit_frames / ev.frames, ev.suit_share_sum / ev.frames
+
+    def _suit_track(self, candidates: list[int]) -> int | None:
         p = self.params
         best, best_ratio = None, 0.0
-        for tid, ev in sorted(self.evidence.items()):
+        for tid in sorted(candidates):
+            ev = self.evidence[tid]
             if ev.suit_frames < p.min_suit_frames or ev.frames == 0:
                 continue
             ratio = ev.suit_frames / ev.frames
@@ -175,22 +237,110 @@ class RoleAssigner:
                 best, best_ratio = tid, ratio
         return best
 
-    def _main_tracks(self, exclude: set[int]) -> list[int]:
-        """The session's participants first: tracks seen in at least half as many frames as
-        the most-seen one, larger in the image first (a bystander at the back of the room is
-        as present as the child but smaller); then the rarely seen ones, most seen first."""
-        tracks = [t for t in self.evidence if t not in exclude]
-        if not tracks:
-            return []
-        most = max(self.evidence[t].seen for t in tracks)
+    def horizon_row(self) -> float:
+        """The image row (px) where the floor's horizon lies, fitted on all tracks at once.
 
-        def key(t: int) -> tuple[int, float, int, int]:
-            ev = self.evidence[t]
-            often = ev.seen * 2 >= most
-            size = ev.box_height_px / ev.seen if ev.seen else 0.0
-            return (0 if often else 1, -size if often else 0.0, -ev.seen, t)
+        A person of upright size U at depth Z on a floor seen from a camera at height C is
+        f U / Z px tall and stands (floor_row - horizon) = f C / Z px below the horizon, so
+        upright_px / (floor_row - horizon) is the same in every frame of one person, whatever
+        the distance. The horizon is the row that makes it most constant over each track's
+        frames where the feet are seen (people who walk nearer and further pin it down); a
+        small prior keeps it at the frame's top edge (a camera looking down at a room) where
+        nobody moves in depth.
+        """
+        rows = [np.asarray([r for r in ev.sizes if r[2] > 0], np.float64).reshape(-1, 5)
+                for ev in self.evidence.values()]
+        rows = [r for r in rows if len(r) >= self.params.min_size_frames]
+        if not rows:
+            return 0.0
+        frame_h = float(max(r[:, 4].max() for r in rows))
+        lowest = float(min(r[:, 1].min() for r in rows))
+        candidates = np.linspace(-frame_h, lowest - 0.05 * frame_h, 60)
 
-        return sorted(tracks, key=key)
+        def cost(y_h: float) -> float:
+            spread = sum(float(np.var(np.log(r[:, 0] / (r[:, 1] - y_h)))) * len(r) for r in rows)
+            return spread / sum(len(r) for r in rows) + 0.002 * (y_h / frame_h) ** 2
+
+        return float(min(candidates, key=cost)) if lowest > 0 else 0.0
+
+    def size(self, tid: int, horizon: float | None = None) -> float | None:
+        """Median upright size at the common floor: upright px / (floor row - horizon row)."""
+        ev = self.evidence.get(tid)
+        if ev is None or len(ev.sizes) < self.params.min_size_frames:
+            return None
+        y_h = self.horizon_row() if horizon is None else horizon
+        r = np.asarray(ev.sizes, np.float64).reshape(-1, 5)
+        below = r[:, 1] > y_h + 1.0
+        if not below.any():
+            return None
+        return float(np.median(r[below, 0] / (r[below, 1] - y_h)))
+
+    def _posture_shares(self, tid: int) -> dict[int, float]:
+        rows = self.evidence[tid].sizes
+        if not rows:
+            return {}
+        codes = np.array([int(r[3]) for r in rows])
+        return {c: float(np.mean(codes == c)) for c in rev.POSTURE_NAMES}
+
+    def _posture_words(self, tid: int) -> str:
+        shares = self._posture_shares(tid)
+        if not shares:
+            return "posture not seen"
+        code = max(shares, key=lambda c: shares[c])
+        return f"{rev.POSTURE_NAMES[code]} {shares[code]:.0%} of the time"
+
+    def _agreement(self, a: int, b: int) -> float:
+        """Share of the frames both were seen in which a and b had the same posture."""
+        pa, pb = self.evidence[a].postures, self.evidence[b].postures
+        shared = [f for f in pa if f in pb and pa[f] != rev.UNKNOWN_POSTURE]
+        if not shared:
+            return 0.0
+        return float(np.mean([pa[f] == pb[f] for f in shared]))
+
+    def _in_view(self, tid: int) -> float:
+        rows = self.evidence[tid].sizes
+        return float(np.mean([r[2] for r in rows])) if rows else 0.0
+
+    def _stature_child(self, candidates: list[int], largest: float | None = None
+                       ) -> tuple[int, float, str] | None:
+        """(child track, confidence, reason) where the sizes single one out clearly."""
+        p = self.params
+        y_h = self.horizon_row()
+        sized = [(self.size(t, y_h), t) for t in candidates]
+        known = sorted((s, t) for s, t in sized if s is not None)
+        if not known:
+            return None
+        top = max([s for s, _ in known] + ([largest] if largest else []))
+        plausible = [(s, t) for s, t in known if s >= p.min_size_ratio * top]
+        if len(plausible) < 2 and largest is None:
+            return None
+        small, child = plausible[0] if plausible else (None, None)
+        if small is None or child is None or small > p.child_size_ratio * top:
+            return None
+        nxt = plausible[1][0] if len(plausible) > 1 else top
+        conf = float(np.clip((1.0 - small / nxt) / (2 * (1.0 - p.child_size_ratio)), 0.0, 1.0))
+        reason = (f"smallest at the common floor: {small / top:.0%} of the largest "
+                  f"participant's upright size ({self._posture_words(child)})")
+        return child, conf, reason
+
+    def _therapist_among(self, adults: list[int], child: int | None) -> tuple[int, float, str]:
+        """The adult most like the child's partner: sharing the child's posture, in view,
+        present; with the confidence of the margin over the next one."""
+        most = max(self.evidence[t].seen for t in adults)
+
+        def score(t: int) -> float:
+            agree = self._agreement(t, child) if child is not None else 0.0
+            return agree + self._in_view(t) + self.evidence[t].seen / most
+
+        ranked = sorted(adults, key=lambda t: (-score(t), t))
+        best = ranked[0]
+        margin = score(best) - score(ranked[1]) if len(ranked) > 1 else 1.0
+        conf = float(np.clip(0.5 + margin, 0.0, 1.0)) if len(ranked) > 1 else 0.8
+        reason = (f"the adult beside the child: same posture in "
+                  f"{self._agreement(best, child) if child is not None else 0.0:.0%} of shared "
+                  f"frames, feet in view {self._in_view(best):.0%}, "
+                  f"{self._posture_words(best)}")
+        return best, conf, reason
 
     def geometry_scores(self, a: int, b: int) -> tuple[float, float, int] | None:
         """Cost (m) with a as the child and b the therapist, the other way round, and the
@@ -224,50 +374,95 @@ class RoleAssigner:
         a_therapist = cost(ra, therapist, ht, rb, child, hc)
         return a_child, a_therapist, int(shared.size)
 
-    def decide(self) -> dict[int, tuple[str, str]]:
-        """track_id -> (role, cue) for every track seen so far (and every manual one)."""
-        out: dict[int, tuple[str, str]] = {}
-        for tid, role in self.manual.items():
-            out[int(tid)] = (str(role), RoleCue.MANUAL.value)
-        free = [t for t in self.evidence if t not in out]
-        taken = {r for r, _ in out.values()}
-        suit = None if Role.THERAPIST.value in taken else self._suit_track()
-        if suit is not None and suit in free:
-            out[suit] = (Role.THERAPIST.value, RoleCue.SUIT.value)
-            for tid in free:
-                if tid != suit:  # the child is the other person
-                    out[tid] = (Role.CHILD.value, RoleCue.SUIT.value)
-            return out
-        if taken & {Role.THERAPIST.value, Role.CHILD.value}:
-            # One role stored by the user: the person seen most besides has the other one.
-            left = {Role.CHILD.value, Role.THERAPIST.value} - taken
-            rest = self._main_tracks(set(out))
-            if left and rest:
-                out[rest[0]] = (left.pop(), RoleCue.MANUAL.value)
-            for tid in free:
-                out.setdefault(tid, (UNKNOWN_ROLE, RoleCue.UNKNOWN.value))
-            return out
-        main = self._main_tracks(set(out))
-        if len(main) >= 2:
-            scores = self.geometry_scores(main[0], main[1])
-            if scores is not None and scores[2] >= self.params.geometry_min_frames:
-                a_child, a_therapist, _ = scores
-                p = self.params
-
-                def clearly(better: float, worse: float) -> bool:
-                    return better + p.geometry_margin_m <= worse
-
-                if clearly(a_child, a_therapist):
-                    out[main[0]] = (Role.CHILD.value, RoleCue.GEOMETRY.value)
-                    out[main[1]] = (Role.THERAPIST.value, RoleCue.GEOMETRY.value)
-                elif clearly(a_therapist, a_child):
-                    out[main[0]] = (Role.THERAPIST.value, RoleCue.GEOMETRY.value)
-                    out[main[1]] = (Role.CHILD.value, RoleCue.GEOMETRY.value)
-        elif len(main) == 1 and Role.THERAPIST.value not in self.heights:
-            out[main[0]] = (Role.CHILD.value, RoleCue.ONLY_PERSON.value)
+    # -- decisions ------------------------------------------------------------------------
+    def decide(self) -> dict[int, RoleDecision]:
+        """track_id -> RoleDecision for every track seen so far (and every manual one)."""
+        out: dict[int, RoleDecision] = {
+            int(t): RoleDecision(str(r), RoleCue.MANUAL.value, 1.0, "set by the user")
+            for t, r in self.manual.items()}
+        taken = {d.role for d in out.values()}
+        people = self.participants(set(out))
+        for tid in self.evidence:
+            if tid not in out and tid not in people:
+                out[tid] = RoleDecision(UNKNOWN_ROLE, RoleCue.SHORT.value, 0.0,
+                                        f"seen in only {self.evidence[tid].seen} frames")
+        free = list(people)
+        child_free = Role.CHILD.value not in taken
+        therapist_free = (Role.THERAPIST.value not in taken
+                          and Role.THERAPIST.value in self.heights)
+        suit = self._suit_track(free) if Role.THERAPIST.value not in taken else None
+        if suit is not None:
+            frames, share = self.suit_evidence(suit)
+            out[suit] = RoleDecision(Role.THERAPIST.value, RoleCue.SUIT.value,
+                                     float(min(1.0, frames)),
+                                     f"suit colour on {share:.0%} of the torso, in "
+                                     f"{frames:.0%} of the frames")
+            free.remove(suit)
+            therapist_free = False
+        if child_free and free:
+            found = self._stature_child(free, self.size(suit) if suit is not None else None)
+            if found is not None:
+                child, conf, reason = found
+                out[child] = RoleDecision(Role.CHILD.value, RoleCue.STATURE.value, conf, reason)
+                free.remove(child)
+                child_free = False
+                if therapist_free and free:
+                    t, c, why = self._therapist_among(free, child)
+                    out[t] = RoleDecision(Role.THERAPIST.value, RoleCue.STATURE.value,
+                                          min(c, conf), why)
+                    free.remove(t)
+                    therapist_free = False
+        if child_free and free and Role.THERAPIST.value not in self.heights:
+            main = free[0]  # only the child registered: the main long track is the child
+            second = self.evidence[free[1]].seen if len(free) > 1 else 0
+            conf = 1.0 - second / max(1, self.evidence[main].seen)
+            cue = RoleCue.ONLY_PERSON if len(free) == 1 else RoleCue.REGISTERED
+            out[main] = RoleDecision(Role.CHILD.value, cue.value, float(max(conf, 0.5)),
+                                     f"only the child is registered; seen in "
+                                     f"{self.evidence[main].seen} frames, the most")
+            free.remove(main)
+            child_free = False
+        if child_free and therapist_free and len(free) >= 2:
+            decided = self._geometry(free[0], free[1])
+            if decided is not None:
+                out.update(decided)
+                free = [t for t in free if t not in decided]
+                child_free = therapist_free = False
+        if (child_free or therapist_free) and len(free) == 1 and not (
+                child_free and therapist_free):
+            left = Role.CHILD.value if child_free else Role.THERAPIST.value
+            cue = (RoleCue.SUIT if suit is not None else
+                   RoleCue.MANUAL if taken else RoleCue.ONLY_PERSON)
+            out[free[0]] = RoleDecision(left, cue.value, 0.5 if suit is None else out[suit][2],
+                                        "the one participant besides the suit" if suit is not None
+                                        else "the one participant left")
+            free = []
+            child_free = therapist_free = False
         for tid in free:
-            out.setdefault(tid, (UNKNOWN_ROLE, RoleCue.UNKNOWN.value))
+            if not child_free:  # the session's roles are given: the rest are someone else
+                out[tid] = RoleDecision(OTHER_ROLE, RoleCue.STATURE.value, 0.5,
+                                        f"another participant ({self._posture_words(tid)})")
+            else:
+                out[tid] = UNDECIDED
         return out
+
+    def _geometry(self, a: int, b: int) -> dict[int, RoleDecision] | None:
+        scores = self.geometry_scores(a, b)
+        p = self.params
+        if scores is None or scores[2] < p.geometry_min_frames:
+            return None
+        a_child, a_therapist, n = scores
+        conf = float(np.clip(abs(a_child - a_therapist) / (4 * p.geometry_margin_m), 0.0, 1.0))
+        why = (f"heights tried both ways on {n} frames: cost {min(a_child, a_therapist):.2f} m "
+               f"against {max(a_child, a_therapist):.2f} m")
+        if a_child + p.geometry_margin_m <= a_therapist:
+            child, therapist = a, b
+        elif a_therapist + p.geometry_margin_m <= a_child:
+            child, therapist = b, a
+        else:
+            return None
+        return {child: RoleDecision(Role.CHILD.value, RoleCue.GEOMETRY.value, conf, why),
+                therapist: RoleDecision(Role.THERAPIST.value, RoleCue.GEOMETRY.value, conf, why)}
 
     # -- resume ---------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:

@@ -1,7 +1,9 @@
 """A run's skeletons as a CSV file: one row per frame, person and joint.
 
 Columns: frame, time_s, track, role, joint, x, y, z (metres, camera frame: x right, y down,
-z forward), confidence (0..1). Frames where a person was not reconstructed are left out. The
+z forward), u_px, v_px (the joint's position in the image, in pixels of the recording as it was
+imported, whatever size it was processed at: labels made by eye on the video can be checked
+against any run), confidence (0..1). Frames where a person was not reconstructed are left out. The
 file is written beside its destination and renamed into place, so an interrupted export never
 leaves a half-written file under the requested name.
 """
@@ -21,7 +23,8 @@ from clinic_app.io.atomic import atomic_write
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
 
-HEADER = ("frame", "time_s", "track", "role", "joint", "x", "y", "z", "confidence")
+HEADER = ("frame", "time_s", "track", "role", "joint", "x", "y", "z", "u_px", "v_px",
+          "confidence")
 
 
 def export_run_csv(db: Database, run_id: int, path: str | os.PathLike[str], *,
@@ -50,7 +53,9 @@ def export_run_csv(db: Database, run_id: int, path: str | os.PathLike[str], *,
                 frame, t = int(s.frames[k]), f"{times[k]:.4f}"
                 for j, name in enumerate(names):
                     x, y, z = (float(v) for v in s.joints_3d[k, j])
+                    u, v = (float(c) for c in s.keypoints_2d[k, j])
                     writer.writerow((frame, t, s.track_id, s.role, name, f"{x:.5f}",
-                                     f"{y:.5f}", f"{z:.5f}", f"{float(s.confidences[k, j]):.4f}"))
+                                     f"{y:.5f}", f"{z:.5f}", f"{u:.2f}", f"{v:.2f}",
+                                     f"{float(s.confidences[k, j]):.4f}"))
                     rows += 1
     return rows

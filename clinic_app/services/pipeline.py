@@ -19,10 +19,10 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput, RecordingError
 from clinic_app.domain.processing import ProcessingRun
-from clinic_app.domain.skeleton import PersonFrame, RoleCue, TrackChunk, TrackRole
+from clinic_app.domain.skeleton import PersonFrame, TrackChunk, TrackRole
 from clinic_app.domain.task import TaskContext
 from clinic_app.pose.filtering import StreamFilter, gap_may_be_filled
-from clinic_app.pose.roles import RoleAssigner
+from clinic_app.pose.roles import UNDECIDED, UNKNOWN_ROLE, RoleAssigner
 from clinic_app.pose.swaps import SwapRepair
 from clinic_app.pose.tracking import Tracker
 
@@ -85,7 +85,7 @@ class Pipeline:
         fps = float(ctx.recording.fps)
         self.tracker = Tracker(fps=fps, params=opts.tracker, convention=estimator.convention)
         self.roles = RoleAssigner(heights=ctx.heights, params=opts.roles, manual=ctx.manual,
-                                  placer=ctx.placer, convention=estimator.convention)
+                                  placer=ctx.placer, convention=estimator.convention, fps=fps)
         self.filter = StreamFilter(fps, opts.filter) if opts.filter is not None else None
         self.swaps = SwapRepair(convention=estimator.convention, fps=fps,
                                 window_s=float(opts.swap_window_s))
@@ -169,7 +169,7 @@ class Pipeline:
             people = self.estimator.estimate(frame, index)
             t2 = time.perf_counter()
             people = self.tracker.update(index, people, frame)
-            self.roles.observe(people, frame)
+            self.roles.observe(people, frame, index)
             for p in people:
                 self.last_seen[_tid(p)] = index
             originals = [_to_original(p, source.scale) for p in people]
@@ -202,7 +202,7 @@ class Pipeline:
         Buffered frames from `stop` on are the look-ahead: they vote on left/right swaps of
         the frames before them and stay buffered for the next chunk.
         """
-        from clinic_app.geometry.placement import place_joints
+        from clinic_app.geometry.placement import height_scale, place_joints
 
         t0 = time.perf_counter()
         start = self.run.frames_done
@@ -211,12 +211,25 @@ class Pipeline:
         per_track: dict[int, dict[str, list[Any]]] = {}
         size = (int(self.ctx.recording.width), int(self.ctx.recording.height))
         chunk = [(i, people) for i, people in self.buffer if i < stop]
+        conv = self.estimator.convention
+
+        def height_of(tid: int) -> float | None:
+            role = decided[tid].role if tid in decided else UNKNOWN_ROLE
+            return self.ctx.heights.get(role)
+
+        bodies: dict[int, list[np.ndarray]] = {}
+        for _, people in chunk:
+            for p in people:
+                bodies.setdefault(_tid(p), []).append(np.asarray(p.joints_3d, np.float64))
+        # One factor per track and chunk: the person's own size (geometry.placement.height_scale)
+        scale = {tid: height_scale(np.stack(b), conv, height_of(tid), placer=self.ctx.placer)
+                 for tid, b in bodies.items()}
         for index, people in chunk:
             if not people:
                 continue
-            heights = [self.ctx.heights.get(decided.get(_tid(p), ("unknown", ""))[0])
-                       for p in people]
-            joints = place_joints(self.ctx.placer, people, heights, size)
+            heights = [height_of(_tid(p)) for p in people]
+            joints = place_joints(self.ctx.placer, people, heights, size,
+                                  body_scale=[scale[_tid(p)] for p in people])
             for p, j in zip(people, joints, strict=True):
                 d = per_track.setdefault(_tid(p), {k: [] for k in
                                          ("frames", "joints", "kp", "conf", "boxes")})
@@ -228,15 +241,17 @@ class Pipeline:
         chunks: list[TrackChunk] = []
         for tid in sorted(per_track):
             d = per_track[tid]
-            role, cue = decided.get(tid, (TrackRole.UNKNOWN, RoleCue.UNKNOWN))
+            decision = decided.get(tid, UNDECIDED)
             joints = np.stack(d["joints"]).astype(np.float32)
             raw = TrackChunk(
-                track_id=tid, role=TrackRole(role), role_cue=cue, convention=self.estimator.convention,
+                track_id=tid, role=TrackRole(decision.role), role_cue=decision.cue,
+                convention=conv,
                 frames=np.asarray(d["frames"], np.int32), joints_3d=joints,
                 keypoints_2d=np.stack(d["kp"]).astype(np.float32),
                 confidences=np.stack(d["conf"]).astype(np.float32),
                 boxes=np.stack(d["boxes"]).astype(np.float32),
-                valid=np.isfinite(joints).all(axis=(1, 2)),
+                valid=np.isfinite(joints).all(axis=(1, 2)), body_scale=scale[tid],
+                role_confidence=decision.confidence, role_reason=decision.reason,
             )
             chunks.append(raw)
             if self.filter is not None:

@@ -69,16 +69,31 @@ def root_relative(joints: np.ndarray, convention: str) -> np.ndarray:
     return np.asarray(joints, np.float64) - pelvis
 
 
+def raw_body(series: SkeletonSeries, rows: np.ndarray | None = None) -> np.ndarray:
+    """(n, J, 3) the backend's root-relative body of `series` (at `rows`, default all): the
+    stored joints less their pelvis, divided by the factor they were scaled by to the
+    person's height (SkeletonSeries.body_scale; geometry.placement.height_scale)."""
+    idx = np.arange(len(series)) if rows is None else np.asarray(rows)
+    rel = root_relative(series.joints_3d[idx], series.convention)
+    if series.body_scale is None:
+        return rel
+    scale = np.asarray(series.body_scale, np.float64)[idx]
+    scale = np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
+    return rel / scale[:, None, None]
+
+
 def replace_series(series: SkeletonSeries, placer: Any, height_m: float | None,
                    image_size: tuple[int, int]) -> SkeletonSeries:
-    """The same person placed again with `height_m` (None: the body's own stature)."""
-    from clinic_app.geometry.placement import place_joints
+    """The same person placed again with `height_m` (None: the body's own stature), with a
+    body of that height (geometry.placement.height_scale)."""
+    from clinic_app.geometry.placement import height_scale, place_joints
     from clinic_app.geometry.weak_perspective import fit_weak_perspective
 
     out = series.joints_3d.astype(np.float64).copy()
     ok = np.flatnonzero(series.valid)
+    scale = 1.0
     if ok.size:
-        rel = root_relative(series.joints_3d[ok], series.convention)
+        rel = raw_body(series, ok)
         kp = series.keypoints_2d[ok].astype(np.float64)
         conf = series.confidences[ok].astype(np.float64)
         boxes = series.boxes[ok].astype(np.float64)
@@ -86,21 +101,26 @@ def replace_series(series: SkeletonSeries, placer: Any, height_m: float | None,
         people = [PersonFrame(box_xyxy=boxes[i], keypoints_2d=kp[i], confidences=conf[i],
                               joints_3d=rel[i], cam=cams[i], convention=series.convention)
                   for i in range(ok.size)]
-        out[ok] = place_joints(placer, people, [height_m] * ok.size, image_size)
+        scale = height_scale(rel, series.convention, height_m, placer=placer)
+        out[ok] = place_joints(placer, people, [height_m] * ok.size, image_size,
+                               body_scale=np.full(ok.size, scale))
     joints = out.astype(np.float32)
     valid = series.valid & np.isfinite(joints).all(axis=(1, 2))
-    return dataclasses.replace(series, joints_3d=joints, valid=valid)
+    return dataclasses.replace(series, joints_3d=joints, valid=valid,
+                               body_scale=np.full(len(series), scale, np.float32))
 
 
 def _chunk(series: SkeletonSeries, lo: int, hi: int, role: TrackRole, cue: str) -> TrackChunk | None:
     sel = (series.frames >= lo) & (series.frames < hi)
     if not sel.any():
         return None
+    scale = 1.0 if series.body_scale is None else float(np.median(series.body_scale[sel]))
     return TrackChunk(
         track_id=series.track_id, role=role, role_cue=cue, convention=series.convention,
         frames=series.frames[sel].astype(np.int32), joints_3d=series.joints_3d[sel],
         keypoints_2d=series.keypoints_2d[sel], confidences=series.confidences[sel],
         boxes=series.boxes[sel], valid=series.valid[sel], filtered=series.filtered,
+        body_scale=scale,
     )
 
 
@@ -137,6 +157,8 @@ def replace_with_roles(db: Database, run_id: int, *,
     image_size = (int(recording.width), int(recording.height))
 
     roles = {t.track_id: (t.manual_role or t.role, t.role_cue) for t in tracks}
+    evidence = {t.track_id: (t.suggested_role, t.suggested_cue, t.role_confidence, t.role_reason)
+                for t in tracks}
     placed: list[SkeletonSeries] = []
     for k, info in enumerate(tracks):
         if task is not None:
@@ -164,7 +186,9 @@ def replace_with_roles(db: Database, run_id: int, *,
         chunks = [c for s in placed
                   if (c := _chunk(s, lo, hi, *roles[s.track_id])) is not None]
         skeletons.commit_chunk(new_id, lo, hi, chunks, None)
-    skeletons.update_track_roles(new_id, {t: rc for t, rc in roles.items()})
+    # The automatic suggestion stays the cues' (with their confidence); the user's word is
+    # stored as the manual role beside it, as on the old run.
+    skeletons.update_track_roles(new_id, evidence)
     for t in tracks:
         if t.manual_role is not None:
             skeletons.set_manual_role(new_id, t.track_id, t.manual_role)

@@ -27,9 +27,10 @@ log = logging.getLogger(__name__)
 SCHEMA_VERSION = 2
 SETTINGS_FILE = "settings.json"
 
-#: The therapist's blue suit in OpenCV HSV (H 0..180), from the authors' published code.
-DEFAULT_SUIT_HSV_LOW = (90, 140, 0)
-DEFAULT_SUIT_HSV_HIGH = (150, 255, 174)
+#: The therapist's blue suit in OpenCV HSV (H 0..180): a saturated blue. The authors'
+#: published range, [90, 140, 0] to [150, 255, 174], starts at hue 90 and takes in teal shirts.
+DEFAULT_SUIT_HSV_LOW = (100, 140, 30)
+DEFAULT_SUIT_HSV_HIGH = (130, 255, 200)
 
 
 @dataclass(frozen=True)

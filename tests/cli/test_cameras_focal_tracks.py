@@ -221,11 +221,13 @@ def test_tracks_of_a_processed_run_and_the_intrinsics_focal_model(cli):
     assert len(tracks) >= 2 and all(t["frames_valid"] > 0 for t in tracks)
     first = tracks[0]["track_id"]
     code, out, _ = cli("tracks", "list", str(run["id"]))
-    assert code == 0 and out.split()[:4] == ["track", "role", "cue", "frames"]
+    assert code == 0 and out.split()[:5] == ["track", "role", "suggested", "cue", "confidence"]
+    assert all(t["confirmed"] is False and 0.0 <= t["role_confidence"] <= 1.0 for t in tracks)
+    assert all(t["suggested_role"] == t["role"] and t["role_reason"] for t in tracks)
     code, out, err = cli("tracks", "set-role", str(run["id"]), str(first), "child")
     assert code == 0 and "role set to child by hand" in out
     # the people are placed again with the corrected heights, as a new run derived from it
-    derived = int(err.split(" as run ")[1].split(";")[0])
+    derived = int(out.split(" as run ")[1].split(";")[0])
     assert derived != run["id"]
     moved = {t["track_id"]: t for t in run_json(cli, "tracks", "list", str(derived))}
     assert moved[first]["role"] == "child" and moved[first]["manual_role"] == "child"
@@ -234,7 +236,12 @@ def test_tracks_of_a_processed_run_and_the_intrinsics_focal_model(cli):
     history = run_json(cli, "patients", "history", "C1")
     assert history[-1]["entity"] == "track_role"
     back = run_json(cli, "tracks", "set-role", str(run["id"]), str(first), "auto")[0]
-    assert back["manual_role"] is None
+    assert back["manual_role"] is None and back["confirmed"] is False
+    assert back.pop("new_run_id") > derived  # the new run's id, also in --json
+    other = run_json(cli, "tracks", "set-role", str(run["id"]), str(first), "other",
+                     "--no-replace")[0]
+    assert other["role"] == "other" and other["confirmed"] and other["new_run_id"] is None
+    run_json(cli, "tracks", "set-role", str(run["id"]), str(first), "auto", "--no-replace")
 
     refused(cli, "tracks", "list", "99", message="There is no processing run 99")
     refused(cli, "tracks", "set-role", "99", "1", "child", message="There is no processing run 99")

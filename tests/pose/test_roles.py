@@ -83,6 +83,11 @@ def _frame(people_colours: list[tuple[PersonFrame, tuple[int, int, int]]]) -> np
     return img
 
 
+def _rc(decided: dict) -> dict:
+    """Each track's (role, cue), without the confidence and the reason."""
+    return {t: (d.role, d.cue) for t, d in decided.items()}
+
+
 def test_suit_fraction_matches_opencv_in_range() -> None:
     rng = np.random.default_rng(1)
     bgr = rng.integers(0, 256, (50, 50, 3), dtype=np.uint8)
@@ -94,10 +99,13 @@ def test_suit_fraction_matches_opencv_in_range() -> None:
 
 def test_therapist_found_by_the_blue_suit_and_child_is_the_other() -> None:
     roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
-    for _ in range(10):
+    for _ in range(20):
         child, therapist = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
         roles.observe([child, therapist], _frame([(child, SHIRT_BGR), (therapist, SUIT_BGR)]))
-    assert roles.decide() == {0: ("child", RoleCue.SUIT), 1: ("therapist", RoleCue.SUIT)}
+    decided = roles.decide()
+    assert decided[1].role == "therapist" and decided[1].cue == RoleCue.SUIT
+    assert decided[1].confidence == 1.0 and "torso" in str(decided[1].reason)
+    assert decided[0].role == "child"
 
 
 def test_suit_range_is_configurable_per_clinic() -> None:
@@ -105,13 +113,13 @@ def test_suit_range_is_configurable_per_clinic() -> None:
     red = RoleParams(suit_hsv_low=(0, 120, 50), suit_hsv_high=(10, 255, 255))
     default = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
     clinic = RoleAssigner(heights={"child": 1.1, "therapist": 1.7}, params=red)
-    for _ in range(10):
+    for _ in range(20):
         a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
         frame = _frame([(a, (200, 200, 200)), (b, (20, 20, 200))])
         default.observe([a, b], frame)
         clinic.observe([a, b], frame)
-    assert clinic.decide()[1] == ("therapist", RoleCue.SUIT)
-    assert all(cue != RoleCue.SUIT for _, cue in default.decide().values())
+    assert _rc(clinic.decide())[1] == ("therapist", RoleCue.SUIT)
+    assert all(cue != RoleCue.SUIT for _, cue in _rc(default.decide()).values())
 
 
 def _walk(roles: RoleAssigner, h0: float, h1: float, frames: int = 60) -> None:
@@ -128,49 +136,50 @@ def test_geometry_decides_when_no_suit_is_seen() -> None:
     _walk(roles, 1.75, 1.10)  # track 0 is the therapist here: only geometry can tell
     a_child, a_therapist, n = roles.geometry_scores(1, 0)
     assert n == 20 and a_child + 0.05 < a_therapist  # every 3rd of 60 frames
-    assert roles.decide() == {0: ("therapist", RoleCue.GEOMETRY), 1: ("child", RoleCue.GEOMETRY)}
+    assert _rc(roles.decide()) == {0: ("therapist", RoleCue.GEOMETRY), 1: ("child", RoleCue.GEOMETRY)}
     # The other way round, the other answer.
     swapped = RoleAssigner(heights={"child": 1.10, "therapist": 1.75}, placer=CRMH_P)
     _walk(swapped, 1.10, 1.75)
-    assert swapped.decide() == {0: ("child", RoleCue.GEOMETRY), 1: ("therapist", RoleCue.GEOMETRY)}
+    assert _rc(swapped.decide()) == {0: ("child", RoleCue.GEOMETRY), 1: ("therapist", RoleCue.GEOMETRY)}
 
 
 def test_geometry_without_a_clear_margin_leaves_roles_unknown() -> None:
     roles = RoleAssigner(heights={"child": 1.5, "therapist": 1.5}, placer=CRMH_P)
     _walk(roles, 1.5, 1.5)  # nothing to tell apart
-    assert roles.decide() == {0: ("unknown", RoleCue.UNKNOWN), 1: ("unknown", RoleCue.UNKNOWN)}
+    assert _rc(roles.decide()) == {0: ("unknown", RoleCue.UNKNOWN), 1: ("unknown", RoleCue.UNKNOWN)}
 
 
 def test_without_a_placer_geometry_is_not_used() -> None:
     roles = RoleAssigner(heights={"child": 1.10, "therapist": 1.75})
     _walk(roles, 1.75, 1.10)
-    assert roles.decide() == {0: ("unknown", RoleCue.UNKNOWN), 1: ("unknown", RoleCue.UNKNOWN)}
+    assert _rc(roles.decide()) == {0: ("unknown", RoleCue.UNKNOWN), 1: ("unknown", RoleCue.UNKNOWN)}
 
 
 def test_manual_override_wins_over_the_suit() -> None:
     roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7}, manual={1: "child"})
-    for _ in range(10):
+    for _ in range(20):
         a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
         roles.observe([a, b], _frame([(a, SHIRT_BGR), (b, SUIT_BGR)]))
-    decided = roles.decide()
+    decided = _rc(roles.decide())
     assert decided[1] == ("child", RoleCue.MANUAL)
     assert decided[0] == ("therapist", RoleCue.MANUAL)
 
 
 def test_single_person_in_a_session_without_therapist() -> None:
     roles = RoleAssigner(heights={"child": 1.1})
-    roles.observe([_person(4, (50, 100, 200, 400))], None)
-    assert roles.decide() == {4: ("child", RoleCue.ONLY_PERSON)}
+    for _ in range(20):
+        roles.observe([_person(4, (50, 100, 200, 400))], None)
+    assert _rc(roles.decide()) == {4: ("child", RoleCue.ONLY_PERSON)}
 
 
 def test_state_round_trip_gives_the_same_decision() -> None:
     roles = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
-    for k in range(10):
+    for k in range(20):
         a, b = _person(0, (50, 100, 200, 400)), _person(1, (350, 50, 550, 450))
         roles.observe([a, b], _frame([(a, SHIRT_BGR), (b, SUIT_BGR if k % 3 else SHIRT_BGR)]))
     again = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
     again.set_state(json.loads(json.dumps(roles.get_state())))
-    assert again.decide() == roles.decide()
+    assert _rc(again.decide()) == _rc(roles.decide())
     assert again.get_state() == roles.get_state()
 
 
@@ -181,17 +190,13 @@ def test_bad_colour_range_is_refused() -> None:
         RoleParams(suit_hsv_low=(150, 0, 0), suit_hsv_high=(90, 255, 255))
 
 
-def test_a_bystander_as_present_as_the_participants_is_not_taken_for_one():
-    """Three people in every frame: the small one at the back is not among the two compared."""
+def test_short_tracks_are_no_participants_and_block_nothing():
+    """A track seen for under half a second (or rarely, beside the long ones) is no participant."""
     assigner = RoleAssigner(heights={"child": 1.1, "therapist": 1.7})
-    for _ in range(20):
-        assigner.observe([_person(0, (40, 200, 80, 260)),  # bystander, 60 px tall
-                          _person(1, (300, 100, 420, 400)),
-                          _person(2, (500, 60, 640, 470))], None)
-    assert assigner._main_tracks(set())[:2] == [2, 1]
-    # A track seen in under half the frames ranks after the participants, however large.
-    for _ in range(30):
+    for _ in range(40):
         assigner.observe([_person(1, (300, 100, 420, 400)), _person(2, (500, 60, 640, 470))],
                          None)
-    assigner.observe([_person(3, (0, 0, 700, 720))], None)
-    assert assigner._main_tracks(set())[-1] == 3
+    for _ in range(7):
+        assigner.observe([_person(3, (0, 0, 700, 720))], None)
+    assert assigner.participants() == [1, 2]
+    assert assigner.decide()[3][:2] == ("unknown", RoleCue.SHORT)

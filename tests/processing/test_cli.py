@@ -37,7 +37,7 @@ def test_process_session_then_export_from_the_command_line(database, tmp_path, c
         rows = list(csv.DictReader(fh))
     assert rows and {r["frame"] for r in rows} <= {"0", "1", "2", "3"}
     assert set(rows[0]) == {"frame", "time_s", "track", "role", "joint", "x", "y", "z",
-                            "confidence"}
+                            "u_px", "v_px", "confidence"}
 
 
 def test_process_unknown_recording_says_so(database, capsys) -> None:

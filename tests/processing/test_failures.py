@@ -119,6 +119,14 @@ def test_export_writes_every_valid_joint(database, done_run, tmp_path) -> None:
     assert int(first[0]) == int(raw[track]["frames"][0])
     assert float(first[5]) == pytest.approx(float(raw[track]["joints_3d"][0, 0, 0]), abs=1e-5)
     assert first[4] == "nose" and first[3] == str(raw[track]["role"])
+    # The image position is in the recording's own pixels (processed at 640 px, stored and
+    # exported at 1088 x 1920), where the nose of the stored 2D skeleton is.
+    u, v = float(first[HEADER.index("u_px")]), float(first[HEADER.index("v_px")])
+    assert (u, v) == pytest.approx(tuple(map(float, raw[track]["keypoints_2d"][0, 0])), abs=0.01)
+    boxes = raw[track]["boxes"][0]
+    assert boxes[0] - 1 <= u <= boxes[2] + 1 and boxes[1] - 1 <= v <= boxes[3] + 1
+    us = [float(r[HEADER.index("u_px")]) for r in table[1:]]
+    assert max(us) > 640  # not the processing size
     filtered_rows = export_run_csv(database, run.id, tmp_path / "f.csv", filtered=True)
     assert filtered_rows >= rows
     with pytest.raises(NotFound):

@@ -12,7 +12,8 @@ from clinic_app.domain.patients import Role
 from clinic_app.domain.processing import PlacementMethod, RunStatus
 from clinic_app.domain.sessions import CameraIntrinsics
 from clinic_app.domain.skeleton import TrackChunk
-from clinic_app.geometry.placement import place_joints
+from clinic_app.geometry.placement import height_scale, place_joints
+from clinic_app.geometry.stature import estimate_stature_m
 from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
 from clinic_app.services import records
 from clinic_app.services.replacement import placer_from_parameters, set_roles_and_replace
@@ -55,8 +56,10 @@ def wrongly_placed_run(database):
                                           np.array([x + 0.01 * i, 0.2, z]), k,
                                           joints_model=COCO_STANDING_1_70)
                   for i in range(n)]
-        joints = place_joints(placer, people, [wrong_h] * n, size)
-        chunks.append(TrackChunk(
+        # As processing stores it: the body at the (wrong) role's height, and by how much.
+        scale = height_scale(np.stack([p.joints_3d for p in people]), "coco17", wrong_h)
+        joints = place_joints(placer, people, [wrong_h] * n, size, body_scale=[scale] * n)
+        chunks.append(TrackChunk(body_scale=scale,
             track_id=track_id, role=role, role_cue="geometry", convention="coco17",
             frames=np.arange(n, dtype=np.int32), joints_3d=joints.astype(np.float32),
             keypoints_2d=np.stack([p.keypoints_2d for p in people]).astype(np.float32),
@@ -88,6 +91,16 @@ def test_corrected_roles_place_each_person_at_the_true_depth(wrongly_placed_run)
     assert _pelvis_z(after[2]) == pytest.approx(THERAPIST_Z, abs=0.05)
     assert {t.track_id: (t.role, t.manual_role) for t in skeletons.tracks(new.id)} == {
         1: ("child", "child"), 2: ("therapist", "therapist")}
+    # Each body has the height of its corrected role (it was the other's before), and the
+    # backend's raw body is still what the new run's scale refers to.
+    for tid, h, wrong in ((1, CHILD_H, THERAPIST_H), (2, THERAPIST_H, CHILD_H)):
+        assert np.median(estimate_stature_m(before[tid].joints_3d, "coco17")) == pytest.approx(
+            wrong, rel=0.01)
+        assert np.median(estimate_stature_m(after[tid].joints_3d, "coco17")) == pytest.approx(
+            h, rel=0.01)
+        assert after[tid].body_scale is not None
+        np.testing.assert_allclose(after[tid].body_scale / before[tid].body_scale, h / wrong,
+                                   rtol=1e-5)
     # The old run keeps its arrays; the recording's newest finished run is the corrected one.
     again = {s.track_id: s for s in skeletons.load_run_series(run.id)}
     np.testing.assert_array_equal(again[1].joints_3d, before[1].joints_3d)

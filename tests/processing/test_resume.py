@@ -71,7 +71,7 @@ def test_both_people_keep_their_track_ids_through_the_clip(baseline) -> None:
             raw[tid]["boxes"][:, :2].mean(0) - raw[main[0]]["boxes"][:, :2].mean(0))
         assert far > 100
     roles = {t.track_id: (t.role, t.role_cue) for t in baseline["tracks"]}
-    assert {roles[t][0] for t in main} <= {"child", "therapist", "unknown"}
+    assert {roles[t][0] for t in main} <= {"child", "therapist", "other", "unknown"}
 
 
 def test_sigkill_part_way_then_resume_gives_the_same_series(baseline, tmp_path) -> None:
