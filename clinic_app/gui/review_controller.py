@@ -60,6 +60,8 @@ class ReviewController(QObject):
         v.video.skeleton_clicked.connect(self._ask_role)
         v.filtered_box.toggled.connect(lambda _on: self.reload())
         v.snapshot_button.clicked.connect(lambda: self.save_picture())
+        v.who_button.clicked.connect(lambda: self.confirm_roles())
+        self.who_dialog: Any = None
 
     # --- loading ----------------------------------------------------------------------------
     def open_recording(self, recording: SessionRecording, run_id: int | None = None) -> None:
@@ -254,6 +256,32 @@ class ReviewController(QObject):
                                       on_success=done,
                                       on_failure=lambda exc: show_error(self.view, exc),
                                       name="re-place after role correction")
+
+    def confirm_roles(self) -> Any:
+        """Open the who-is-who step for the shown run; the review switches to the run that
+        holds the confirmed roles' placement once it is stored. Returns the dialog's
+        controller (tests drive it), None without a run."""
+        if self.db is None or self.run_id is None:
+            return None
+        from clinic_app.gui.who_controller import WhoIsWhoController
+        from clinic_app.gui.who_view import WhoIsWhoView
+
+        try:
+            view = WhoIsWhoView(self.view)
+            controller = WhoIsWhoController(view, self.db, self.run_id)
+        except Exception as exc:  # noqa: BLE001
+            show_error(self.view, exc)
+            return None
+
+        def done(run_id: int) -> None:
+            self.run_id = run_id
+            self.reload()
+            self.placement_updated.emit(run_id)
+
+        controller.confirmed.connect(done)
+        self.who_dialog = controller
+        view.open()
+        return controller
 
     def save_picture(self, path: str | None = None) -> str | None:
         """The review page as it is now (frame, skeletons, both 3D views) as a PNG file."""

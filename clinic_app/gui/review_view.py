@@ -38,6 +38,9 @@ class ReviewView(QWidget):
         self.filtered_box = QCheckBox("Smoothed")
         self.filtered_box.setToolTip("Show the temporally smoothed skeletons instead of the raw ones")
 
+        self.who_button = QPushButton("Who is who\u2026")
+        self.who_button.setToolTip("Confirm who each tracked person is: child, therapist, "
+                                   "other or not a person")
         self.snapshot_button = QPushButton("Save picture\u2026")
         self.snapshot_button.setToolTip("Save the video frame and both 3D views as a PNG picture")
 
@@ -66,6 +69,7 @@ class ReviewView(QWidget):
         extras = QHBoxLayout()
         extras.addWidget(self.filtered_box)
         extras.addStretch(1)
+        extras.addWidget(self.who_button)
         extras.addWidget(self.snapshot_button)
         rv.addLayout(extras)
 
