@@ -26,8 +26,12 @@ Set-up (issue 3, "Measure"):
   calibrated camera f (crmh's) instead of the personalised one; the depth is crmh-p's.
 - metric-height: the stated intrinsics and the recorded height; the cmu31 stature ratio is
   fitted on the calibration therapists' reference bodies (geometry.stature.fit_stature_ratio).
+- Every method gives the body the person's recorded height as the application does
+  (geometry.placement.height_scale for crmh and crmh-p; metric-height scales it itself).
 Printed: 3D RMSE (eq. 5, common joints, mean over frames) and depth bias (mean z error) per
-height and depth, then per height and depth range.
+height and depth, then per height and depth range; then the bone lengths of retargeted child
+motion (the clip scaled uniformly to 0.85-1.20 m, and with child proportions) against the
+child's own, with the body at the regressor's size and at the recorded height.
 """
 
 from __future__ import annotations
@@ -57,6 +61,9 @@ CALIBRATION = ((1.55, 2.2), (1.62, 2.2), (1.68, 2.2), (1.75, 2.2), (1.80, 2.5), 
 #: A seventh calibration sample whose person stood 0.4 m further than the depth written down.
 MISLABELLED = (1.70, 2.2)
 CAMERA = CameraIntrinsics(1060.0, 1060.0, 958.2, 534.6, 1920, 1080)
+#: Children's heights whose bone lengths are compared (the issue's 0.85-1.20 m), at 2.2 m.
+BONE_HEIGHTS_M = (0.85, 1.00, 1.20)
+_MIN_BONE_M = 0.05  # shorter bones (zero-length BVH links, fingers) are left out
 
 
 def _default_bvh() -> Path:
@@ -153,6 +160,9 @@ class PlacementBench:
         default_factory=dict
     )
     place_ms: dict[str, float] = field(default_factory=dict)  # one frame, two people
+    #: (method, height, proportions, at recorded height) -> (mean over bones of the median
+    #: |placed / true length - 1| over frames, the worst bone's)
+    bones: dict[tuple[str, float, bool, bool], tuple[float, float]] = field(default_factory=dict)
 
 
 METHODS = ("crmh", "crmh-p", "crmh-p+lat", "metric-height")
@@ -170,7 +180,12 @@ def measure(
     """Run the simulation described in the module docstring (RecordingError for a bad clip)."""
     from clinic_app.geometry.conventions import COMMON_JOINTS, to_common
     from clinic_app.geometry.focal_fit import fit_focal_line
-    from clinic_app.geometry.placement import box_size_px, focal_from_known_depth, make_placer
+    from clinic_app.geometry.placement import (
+        box_size_px,
+        focal_from_known_depth,
+        height_scale,
+        make_placer,
+    )
     from clinic_app.geometry.stature import estimate_stature_m, fit_stature_ratio
     from clinic_app.io.bvh import read_bvh
     from clinic_app.metrics.validation import compare_skeletons
@@ -235,6 +250,7 @@ def measure(
             for name, placer in placers.items():
                 t = placer.place(people, heights, size)
                 scale = placer.body_scale(people, heights)  # type: ignore[attr-defined]
+                scale = scale * height_scale(model, "cmu31", height, placer=placer)
                 placed = model * scale[:, None, None] + t[:, None]
                 r = compare_skeletons(placed, "cmu31", true, "cmu31")
                 root = np.linalg.norm(
@@ -244,7 +260,38 @@ def measure(
                 bench.results[(name, height, depth)] = (
                     r.rmse_m, r.depth_bias_m, float(np.mean(root)), r.n_frames,
                 )  # fmt: skip
+    for height in BONE_HEIGHTS_M:
+        for proportions in (False, True):
+            true_rel = _body(motion, frames, height, proportions=proportions)
+            people, true = _people(true_rel, model_rel, 2.2, k, noise_px, rng)
+            heights = [height] * len(people)
+            model = np.stack([p.joints_3d for p in people])
+            for name, placer in placers.items():
+                own = placer.body_scale(people, heights)  # type: ignore[attr-defined]
+                for at_height in (False, True):
+                    scale = own * (height_scale(model, "cmu31", height, placer=placer)
+                                   if at_height else 1.0)
+                    if not at_height and getattr(placer, "scales_body", False):
+                        scale = np.ones(len(people))  # the regressor's own size
+                    bench.bones[(name, height, proportions, at_height)] = bone_errors(
+                        model * scale[:, None, None], true)
     return bench
+
+
+def bone_errors(placed: np.ndarray, true: np.ndarray) -> tuple[float, float]:
+    """(mean over bones, worst bone) of |placed / true - 1| of each bone's length as the
+    skeleton holds it (the median over frames, which the regressor's per-frame joint noise
+    does not move); (F, 31, 3) cmu31 joints, metres."""
+    from clinic_app.geometry.conventions import get_convention
+
+    bones = np.array(get_convention("cmu31").bones)
+    def lengths(j: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(j[:, bones[:, 0]] - j[:, bones[:, 1]], axis=-1)
+
+    ref = np.median(lengths(true), axis=0)
+    keep = ref > _MIN_BONE_M
+    err = np.abs(np.median(lengths(placed), axis=0)[keep] / ref[keep] - 1.0)
+    return float(err.mean()), float(err.max())
 
 
 def run(args: argparse.Namespace) -> int:
@@ -287,6 +334,20 @@ def run(args: argparse.Namespace) -> int:
     _table(b, [(f"{d:.1f}", d - 0.05, d + 0.05) for d in DEPTHS_M], "depth")
     print()
     _table(b, list(RANGES), "range")
+    print()
+    print("bone lengths of retargeted child motion vs the child's own, at 2.2 m: mean over bones "
+          "/ worst bone of |error| of each bone's median length")
+    print(f"{'height':>6} {'clip':>18} | " + " | ".join(
+        f"{m:>13} regressor  own height" for m in METHODS))
+    for height in BONE_HEIGHTS_M:
+        for proportions in (False, True):
+            cells = []
+            for m in METHODS:
+                a = b.bones[(m, height, proportions, False)]
+                o = b.bones[(m, height, proportions, True)]
+                cells.append(f"{a[0]:>13.1%}/{a[1]:<5.0%} {o[0]:>5.1%}/{o[1]:<4.0%}")
+            label = "child proportions" if proportions else "scaled uniformly"
+            print(f"{height:>6.2f} {label:>18} | " + " | ".join(cells))
     print()
     print("time to place one frame of two people (mean of 300 calls):")
     for name, ms in b.place_ms.items():

@@ -295,6 +295,43 @@ class MetricHeightPlacer:
         return out
 
 
+def body_statures_m(bodies: np.ndarray, convention: str, *,
+                    ratio: float | None = None) -> np.ndarray:
+    """(n,) posture-free statures (m, geometry.stature) of (n, J, 3) root-relative bodies;
+    NaN where joints are missing or the convention has no bone chain."""
+    arr = np.asarray(bodies, dtype=np.float64)
+    if arr.ndim != 3 or arr.shape[0] == 0:
+        return np.zeros(0)
+    try:
+        st = np.asarray(estimate_stature_m(arr, convention, ratio=ratio), np.float64)
+    except InvalidInput:
+        return np.full(arr.shape[0], np.nan)
+    return np.where(np.isfinite(st) & (st > 0), st, np.nan)
+
+
+def height_scale_for_stature(height_m: float | None, body_stature_m: float | None, *,
+                             placer: Placer | None = None) -> float:
+    """The factor that gives a backend body of `body_stature_m` its person's recorded height.
+
+    A body regressor predicts an adult-sized body for a child too (BlazePose's world body
+    reads 1.3-1.5 m for everyone), so under crmh and crmh-p every length, distance and speed of
+    a child would be in adult metres. Scaling the root-relative joints about the root by
+    height_m / stature (one factor per person, so the body does not breathe with the
+    regressor's per-frame noise) makes the bones the person's own; the root's translation stays
+    the placement's (eq. 1-2), whose depth already follows the person's height under crmh-p.
+
+    1.0 where there is no height on record, where the body's stature is unknown, and for a
+    placer that scales the body itself (metric-height: `scales_body`).
+    """
+    if height_m is None or (placer is not None and getattr(placer, "scales_body", False)):
+        return 1.0
+    h = float(height_m)
+    check_height_m(h, advice="correct the person's recorded height (in metres)")
+    if body_stature_m is None or not np.isfinite(body_stature_m) or body_stature_m <= 0:
+        return 1.0
+    return h / float(body_stature_m)
+
+
 def height_scale(
     bodies: np.ndarray,
     convention: str,
@@ -303,34 +340,12 @@ def height_scale(
     placer: Placer | None = None,
     ratio: float | None = None,
 ) -> float:
-    """The factor that gives one person's backend body their recorded height.
-
-    bodies: (n, J, 3) root-relative joints of one person (metres, the regressor's scale), e.g.
-    one track's frames of one chunk. A body regressor predicts an adult-sized body for a child
-    too (BlazePose's world body reads 1.3-1.5 m for everyone), so under crmh and crmh-p every
-    length, distance and speed of a child would be in adult metres. Scaling the root-relative
-    joints about the root by height_m / stature (the median over the frames of the posture-free
-    bone-chain stature, geometry.stature; one factor for all frames, so the body does not
-    breathe with the regressor's per-frame noise) makes the bones the person's own; the root's
-    translation stays the placement's (eq. 1-2), whose depth already follows the person's
-    height under crmh-p.
-
-    1.0 where there is no height on record, where the stature cannot be read (missing joints),
-    and for a placer that scales the body itself (metric-height: `scales_body`).
-    """
-    if height_m is None or (placer is not None and getattr(placer, "scales_body", False)):
-        return 1.0
-    h = float(height_m)
-    check_height_m(h, advice="correct the person's recorded height (in metres)")
-    arr = np.asarray(bodies, dtype=np.float64)
-    if arr.ndim != 3 or arr.shape[0] == 0:
-        return 1.0
-    try:
-        st = np.asarray(estimate_stature_m(arr, convention, ratio=ratio), np.float64)
-    except InvalidInput:
-        return 1.0
-    st = st[np.isfinite(st) & (st > 0)]
-    return float(h / np.median(st)) if st.size else 1.0
+    """height_scale_for_stature with the median stature of (n, J, 3) root-relative bodies of
+    one person (metres, the regressor's scale)."""
+    st = body_statures_m(bodies, convention, ratio=ratio)
+    st = st[np.isfinite(st)]
+    return height_scale_for_stature(height_m, float(np.median(st)) if st.size else None,
+                                    placer=placer)
 
 
 def place_joints(

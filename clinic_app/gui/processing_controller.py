@@ -211,8 +211,29 @@ class ProcessingController(QObject):
     def _on_succeeded(self, rid: int, run: Any) -> None:
         fps = getattr(run, "fps_measured", None)
         self.view.progress.setValue(1000)
-        self._finish(rid, "done" + (f" at {fps:.1f} frames/s" if fps else ""))
+        self._finish(rid, "done" + (f" at {fps:.1f} frames/s" if fps else "")
+                     + self._suggested_roles(run))
         self.run_finished.emit(rid, run)
+
+    def _suggested_roles(self, run: Any) -> str:
+        """The roles the cues suggested and how sure they were, for the user to confirm."""
+        run_id = getattr(run, "id", None)
+        if self.db is None or run_id is None:
+            return ""
+        from clinic_app.persistence.repositories import SkeletonRepository
+
+        try:
+            tracks = SkeletonRepository(self.db).tracks(int(run_id))
+        except Exception:  # noqa: BLE001 - a summary line must not fail a finished run
+            log.exception("the suggested roles of run %s could not be read", run_id)
+            return ""
+        said = [f"{t.role} (person {t.track_id}"
+                + ("" if t.role_confidence is None else f", {t.role_confidence:.0%}") + ")"
+                for t in tracks if str(t.role) in ("child", "therapist")]
+        if not said:
+            return " \u2014 no child or therapist recognised: say who is who in Review"
+        return (" \u2014 suggested: " + ", ".join(said)
+                + "; confirm them in Review (Who is who\u2026)")
 
     def _on_failed(self, rid: int, exc: BaseException) -> None:
         self._finish(rid, "failed")

@@ -15,7 +15,11 @@ would leave no trend at all for a backend whose bodies are adult-sized. Flags:
   (segment proportions of Drillis & Contini 1966, see joints.BONE_STATURE_RATIO). A child placed
   with an adult-sized body (see ARCHITECTURE: BlazePose's world landmarks are adult-sized) is
   caught here;
-- no-child: no frame with the child at all.
+- no-child: no frame with the child at all;
+- roles-unconfirmed: nobody confirmed who is who (review's "Who is who", `tracks set-role`)
+  and the cues were not sure of the child's or the therapist's role (confidence under
+  MIN_ROLE_CONFIDENCE): every measure of "the child" may be someone else's. A caution, not a
+  poor-quality flag: the session still enters the trends.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from clinic_app.domain.skeleton import TrackInfo
 from clinic_app.metrics.joints import BONE_STATURE_RATIO, JointIndex
 
 MIN_CHILD_COVERAGE = 0.5
@@ -35,6 +40,8 @@ LOW_COVERAGE = "low-coverage"
 LOW_CONFIDENCE = "low-confidence"
 IMPLAUSIBLE_BONES = "implausible-bones"
 NO_CHILD = "no-child"
+ROLES_UNCONFIRMED = "roles-unconfirmed"
+MIN_ROLE_CONFIDENCE = 0.6
 #: Flags that keep a session out of the trend lines.
 POOR_FLAGS = frozenset({LOW_COVERAGE, LOW_CONFIDENCE, NO_CHILD})
 
@@ -98,3 +105,17 @@ def assess_quality(child_coverage: float, child_confidences: np.ndarray | None,
         if any(np.isfinite(r) and not lo <= r <= hi for r in ratios.values()):
             flags.append(IMPLAUSIBLE_BONES)
     return Quality(tuple(flags), median_conf, ratios)
+
+
+def role_flags(tracks: list[TrackInfo] | tuple[TrackInfo, ...]) -> tuple[str, ...]:
+    """(ROLES_UNCONFIRMED,) when no one confirmed the roles of a run's tracks and the cues'
+    confidence in its child or therapist (or in the lack of one) is low; else ()."""
+    if any(t.confirmed for t in tracks):
+        return ()
+    main = [t for t in tracks if str(t.role) in ("child", "therapist")]
+    if len(main) < 2 and tracks:
+        return (ROLES_UNCONFIRMED,)  # the child or the therapist was not named at all
+    confidences = [t.role_confidence for t in main]
+    if any(c is None or c < MIN_ROLE_CONFIDENCE for c in confidences):
+        return (ROLES_UNCONFIRMED,)
+    return ()

@@ -11,7 +11,8 @@ Three kinds of evidence, gathered per frame and judged over the whole track (pos
   floor contact is (the lowest confident foot, knee or hip, px from the top). On a floor seen
   from above, a nearer person is both larger and lower in the image by the same 1/Z, so the
   ratio compares people at different distances, as if they stood side by side. A person cut
-  by the frame's bottom edge gets the edge as their floor (an upper bound of the ratio).
+  by the frame's bottom edge gets the edge as their floor, and pose.roles uses only the frames
+  whose feet are seen.
 - **posture** from the 3D skeleton, not the box: the thigh's angle to the vertical (about 0
   standing, about 90 degrees sitting or squatting) and the shank's (near horizontal when
   kneeling).
@@ -37,10 +38,8 @@ _KNEEL_SHANK_DEG = 55.0  # upright thigh, shank further from vertical than this:
 
 
 def _index(convention: str, name: str) -> int | None:
-    try:
-        return get_convention(convention).index(name)
-    except (KeyError, ValueError):
-        return None
+    conv = get_convention(convention)
+    return conv.index(name) if conv.has(name) else None
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,8 @@ Cues, strongest first (each decision is a `RoleDecision`: role, cue, confidence 
    and head in px over the floor contact's row, so sitting, kneeling and standing people and
    near and far ones compare). The child is the clearly smallest participant (at most
    `child_size_ratio` of the largest; a "person" under `min_size_ratio` of it is no child:
-   a robot, a toy). Of the others, the therapist is the adult who most shares the child's
+   a robot, a toy), and clearly smaller than the next person too (`min_stature_confidence`).
+   Of the others, the therapist is the adult who most shares the child's
    posture and is most fully in view (a seated operator or a helper cut by the frame's edge is
    less so); the rest are "other" (parents, operators, helpers).
 5. **registered**: only the child registered for the session: the main long track is the
@@ -87,6 +88,7 @@ class RoleParams:
     child_size_ratio: float = 0.85  # the child is at most this share of the largest's size
     min_size_ratio: float = 0.35  # under this share of the largest, not a child (a robot)
     min_size_frames: int = 5
+    min_stature_confidence: float = 0.5  # the child clearly smaller than the next person
     geometry_min_frames: int = 10  # sampled frames with both people seen
     geometry_stride: int = 3  # every n-th frame is placed both ways for the geometric cue
     geometry_margin_m: float = 0.05  # the better assignment's cost lower by at least this
@@ -270,8 +272,11 @@ class RoleAssigner:
             return None
         y_h = self.horizon_row() if horizon is None else horizon
         r = np.asarray(ev.sizes, np.float64).reshape(-1, 5)
-        below = r[:, 1] > y_h + 1.0
-        if not below.any():
+        # Only frames whose floor contact is seen: a person cut by the frame's bottom edge
+        # (or turned away, feet hidden) has no readable size, and a wrong child is worse
+        # than none.
+        below = (r[:, 1] > y_h + 1.0) & (r[:, 2] > 0)
+        if int(below.sum()) < self.params.min_size_frames:
             return None
         return float(np.median(r[below, 0] / (r[below, 1] - y_h)))
 
@@ -319,6 +324,8 @@ class RoleAssigner:
             return None
         nxt = plausible[1][0] if len(plausible) > 1 else top
         conf = float(np.clip((1.0 - small / nxt) / (2 * (1.0 - p.child_size_ratio)), 0.0, 1.0))
+        if conf < p.min_stature_confidence:
+            return None  # not clearly smaller than the next person: another cue decides
         reason = (f"smallest at the common floor: {small / top:.0%} of the largest "
                   f"participant's upright size ({self._posture_words(child)})")
         return child, conf, reason
@@ -412,7 +419,9 @@ class RoleAssigner:
                                           min(c, conf), why)
                     free.remove(t)
                     therapist_free = False
+        rest_cue = RoleCue.STATURE
         if child_free and free and Role.THERAPIST.value not in self.heights:
+            rest_cue = RoleCue.REGISTERED
             main = free[0]  # only the child registered: the main long track is the child
             second = self.evidence[free[1]].seen if len(free) > 1 else 0
             conf = 1.0 - second / max(1, self.evidence[main].seen)
@@ -440,7 +449,7 @@ class RoleAssigner:
             child_free = therapist_free = False
         for tid in free:
             if not child_free:  # the session's roles are given: the rest are someone else
-                out[tid] = RoleDecision(OTHER_ROLE, RoleCue.STATURE.value, 0.5,
+                out[tid] = RoleDecision(OTHER_ROLE, rest_cue.value, 0.5,
                                         f"another participant ({self._posture_words(tid)})")
             else:
                 out[tid] = UNDECIDED

@@ -120,6 +120,10 @@ _TEXT: dict[str, dict[str, str]] = {
     "notes": {"en": "Notes", "pt": "Notas"},
     "no_notes": {"en": "(no notes)", "pt": "(sem notas)"},
     "flag.low-coverage": {"en": "low coverage", "pt": "cobertura baixa"},
+    "flag.roles-unconfirmed": {"en": "roles not confirmed, low confidence (confirm who is who "
+                                     "in review)",
+                               "pt": "papéis não confirmados, confiança baixa (confirme quem é "
+                                     "quem na revisão)"},
     "flag.low-confidence": {"en": "low confidence", "pt": "confiança baixa"},
     "flag.implausible-bones": {"en": "implausible bone lengths", "pt": "ossos implausíveis"},
     "flag.no-child": {"en": "child not identified (no track has the child's role; set the roles "

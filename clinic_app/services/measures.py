@@ -53,6 +53,13 @@ class RecordingMeasures:
     run: ProcessingRun
     child_height_m: float | None
     measures: SessionMeasures
+    #: cautions about who is who (metrics.quality.role_flags), beside measures.quality's
+    role_flags: tuple[str, ...] = ()
+
+    @property
+    def flags(self) -> tuple[str, ...]:
+        """Every quality flag of the recording: the reconstruction's, then the roles'."""
+        return tuple(self.measures.quality.flags) + self.role_flags
 
     @property
     def day(self) -> dt.date:
@@ -162,7 +169,8 @@ def run_measures(db: Database, run: ProcessingRun, total_frames: int,
 def _measure_recordings(db: Database, child: Patient, sessions: Iterable[TherapySession],
                         therapists: dict[int, str], task: TaskContext | None = None,
                         person_roles: Sequence[str] = ROLES) -> list[RecordingMeasures]:
-    from clinic_app.persistence.repositories import RunRepository
+    from clinic_app.metrics.quality import role_flags
+    from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
     from clinic_app.services import records
 
     runs = RunRepository(db)
@@ -182,11 +190,13 @@ def _measure_recordings(db: Database, child: Patient, sessions: Iterable[Therapy
                 continue
             measures = run_measures(db, run, recording.frame_count,
                                     height.height_m if height else None, person_roles)
+            tracks = SkeletonRepository(db).tracks(run.id)
             out.append(RecordingMeasures(
                 session=session, child_code=child.code,
                 therapist_code=therapists.get(session.therapist_id or -1),
                 recording=recording, run=run,
-                child_height_m=height.height_m if height else None, measures=measures))
+                child_height_m=height.height_m if height else None, measures=measures,
+                role_flags=role_flags(tracks)))
     return out
 
 
@@ -244,7 +254,7 @@ def flat_rows(results: Sequence[RecordingMeasures]) -> list[dict[str, object]]:
             "therapist": r.therapist_code, "recording_id": r.recording.id, "run_id": r.run.id,
             "backend": f"{r.run.backend} {r.run.backend_version}".strip(),
             "placement": str(r.run.placement),
-            "quality_flags": " ".join(r.measures.quality.flags),
+            "quality_flags": " ".join(r.flags),
         }
         for key in measure_columns():
             value = r.measures.values.get(key, float("nan"))

@@ -95,6 +95,11 @@ class Pipeline:
         self.stored_tracks: set[int] = set()
         self.buffer: list[tuple[int, list[PersonFrame]]] = []
         self.last_seen: dict[int, int] = {}  # track -> last frame present (buffer or before)
+        #: track -> [first frame, statures (m) of its backend body in frames first..first+n):
+        #: the body's own size, taken over the track's first `lookahead` frames, which every
+        #: run has estimated before it commits the track's first chunk, wherever its chunks
+        #: were cut (so a resumed run scales each body exactly as an uninterrupted one)
+        self.statures: dict[int, list[Any]] = {}
         self.total = int(ctx.recording.frame_count)
         if opts.max_frames is not None:
             self.total = min(self.total, int(opts.max_frames))
@@ -106,6 +111,7 @@ class Pipeline:
             "estimator": self.estimator.get_state(), "tracker": self.tracker.get_state(),
             "roles": self.roles.get_state(),
             "last_seen": {str(k): v for k, v in self.last_seen.items()},
+            "statures": {str(k): [v[0], list(v[1])] for k, v in self.statures.items()},
         }
 
     def state(self, next_frame: int, loop_state: dict[str, Any]) -> dict[str, Any]:
@@ -127,6 +133,8 @@ class Pipeline:
             self.filter.set_state(state["filter"])
         self.stored_tracks = {int(t) for t in state["stored_tracks"]}
         self.last_seen = {int(k): int(v) for k, v in state["last_seen"].items()}
+        self.statures = {int(k): [int(v[0]), [float(x) for x in v[1]]]
+                         for k, v in state.get("statures", {}).items()}
 
     # -- the loop ------------------------------------------------------------------------
     def _add(self, stage: str, seconds: float) -> None:
@@ -172,6 +180,7 @@ class Pipeline:
             self.roles.observe(people, frame, index)
             for p in people:
                 self.last_seen[_tid(p)] = index
+            self._observe_statures(index, people)
             originals = [_to_original(p, source.scale) for p in people]
             self.roles.observe_geometry(index, originals, full_size)
             self._add("tracking", time.perf_counter() - t2)
@@ -195,6 +204,25 @@ class Pipeline:
             self._add(key, value - t_est0.get(key, 0.0))
         return processed
 
+    def _observe_statures(self, index: int, people: list[PersonFrame]) -> None:
+        from clinic_app.geometry.placement import body_statures_m
+
+        n = max(1, int(self.lookahead))
+        fresh = [p for p in people
+                 if index < self.statures.setdefault(_tid(p), [index, []])[0] + n]
+        if not fresh:
+            return
+        st = body_statures_m(np.stack([np.asarray(p.joints_3d, np.float64) for p in fresh]),
+                             self.estimator.convention)
+        for p, value in zip(fresh, st, strict=True):
+            if np.isfinite(value):
+                self.statures[_tid(p)][1].append(float(value))
+
+    def body_stature(self, tid: int) -> float | None:
+        """The backend body's own stature (m) of a track: the median over its first frames."""
+        values = self.statures.get(tid, [0, []])[1]
+        return float(np.median(values)) if values else None
+
     def flush(self, stop: int, loop_state: dict[str, Any]) -> None:
         """Place the buffered frames before `stop` with the roles known now and commit them as
         one chunk, with `loop_state` (taken when frame stop - 1 was done) as resume state.
@@ -202,7 +230,7 @@ class Pipeline:
         Buffered frames from `stop` on are the look-ahead: they vote on left/right swaps of
         the frames before them and stay buffered for the next chunk.
         """
-        from clinic_app.geometry.placement import height_scale, place_joints
+        from clinic_app.geometry.placement import height_scale_for_stature, place_joints
 
         t0 = time.perf_counter()
         start = self.run.frames_done
@@ -217,13 +245,10 @@ class Pipeline:
             role = decided[tid].role if tid in decided else UNKNOWN_ROLE
             return self.ctx.heights.get(role)
 
-        bodies: dict[int, list[np.ndarray]] = {}
-        for _, people in chunk:
-            for p in people:
-                bodies.setdefault(_tid(p), []).append(np.asarray(p.joints_3d, np.float64))
-        # One factor per track and chunk: the person's own size (geometry.placement.height_scale)
-        scale = {tid: height_scale(np.stack(b), conv, height_of(tid), placer=self.ctx.placer)
-                 for tid, b in bodies.items()}
+        # One factor per track: the person's own size (geometry.placement)
+        scale = {tid: height_scale_for_stature(height_of(tid), self.body_stature(tid),
+                                               placer=self.ctx.placer)
+                 for tid in {_tid(p) for _, people in chunk for p in people}}
         for index, people in chunk:
             if not people:
                 continue

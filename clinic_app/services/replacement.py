@@ -82,11 +82,24 @@ def raw_body(series: SkeletonSeries, rows: np.ndarray | None = None) -> np.ndarr
     return rel / scale[:, None, None]
 
 
+def body_stature_frames(fps: float, swap_window_s: float | None) -> int:
+    """How many of a track's first frames processing took the body's own stature from (the
+    swap repair's look-ahead, services.pipeline), so re-placement takes the same."""
+    window = 1.5 if swap_window_s is None else float(swap_window_s)
+    return max(1, int(round(window * float(fps))))
+
+
 def replace_series(series: SkeletonSeries, placer: Any, height_m: float | None,
-                   image_size: tuple[int, int]) -> SkeletonSeries:
+                   image_size: tuple[int, int], *, stature_frames: int | None = None
+                   ) -> SkeletonSeries:
     """The same person placed again with `height_m` (None: the body's own stature), with a
-    body of that height (geometry.placement.height_scale)."""
-    from clinic_app.geometry.placement import height_scale, place_joints
+    body of that height (geometry.placement.height_scale_for_stature; the body's own stature
+    is the median over the track's first `stature_frames` frames, all of them if None)."""
+    from clinic_app.geometry.placement import (
+        body_statures_m,
+        height_scale_for_stature,
+        place_joints,
+    )
     from clinic_app.geometry.weak_perspective import fit_weak_perspective
 
     out = series.joints_3d.astype(np.float64).copy()
@@ -101,7 +114,12 @@ def replace_series(series: SkeletonSeries, placer: Any, height_m: float | None,
         people = [PersonFrame(box_xyxy=boxes[i], keypoints_2d=kp[i], confidences=conf[i],
                               joints_3d=rel[i], cam=cams[i], convention=series.convention)
                   for i in range(ok.size)]
-        scale = height_scale(rel, series.convention, height_m, placer=placer)
+        first = series.frames[ok] < (int(series.frames[0]) + stature_frames
+                                     if stature_frames is not None else np.inf)
+        st = body_statures_m(rel[first], series.convention)
+        st = st[np.isfinite(st)]
+        scale = height_scale_for_stature(height_m, float(np.median(st)) if st.size else None,
+                                         placer=placer)
         out[ok] = place_joints(placer, people, [height_m] * ok.size, image_size,
                                body_scale=np.full(ok.size, scale))
     joints = out.astype(np.float32)
@@ -166,7 +184,9 @@ def replace_with_roles(db: Database, run_id: int, *,
             task.progress(k / len(tracks), f"Placing person {info.track_id} again")
         role = roles[info.track_id][0]
         raw = skeletons.load_series(run_id, info.track_id)
-        raw = replace_series(raw, placer, heights.get(role), image_size)
+        raw = replace_series(raw, placer, heights.get(role), image_size,
+                             stature_frames=body_stature_frames(recording.fps,
+                                                                params.get("swap_window_s")))
         placed.append(raw)
         if filter_params is not None:
             placed.append(filter_series(raw, FilterParams(**filter_params)))

@@ -95,7 +95,7 @@ def report_session(r: RecordingMeasures) -> ReportSession:
         backend=r.run.backend, backend_version=r.run.backend_version,
         placement=str(r.run.placement),
         focal_model=focal_description(dict(r.run.parameters or {}), str(r.run.placement)),
-        values=dict(m.values), flags=tuple(m.quality.flags), poor_quality=m.quality.poor,
+        values=dict(m.values), flags=r.flags, poor_quality=m.quality.poor,
         coverage_child=m.values.get("coverage_child", math.nan),
         coverage_therapist=m.values.get("coverage_therapist", math.nan),
         coverage_both=m.values.get("coverage_both", math.nan),

@@ -36,3 +36,20 @@ def test_cli_entry_prints_the_table(capsys: pytest.CaptureFixture[str]) -> None:
     )
     missing = parser.parse_args(["--bvh", "/nonexistent/clip.bvh"])
     assert bench.run(missing) == 2
+
+
+def test_a_retargeted_child_has_the_childs_bone_lengths() -> None:
+    """The CMU clip scaled to a 0.85-1.20 m child: placed with the recorded height, every method
+    gives the bones the child's lengths (within 5 % on average); at the regressor's adult size
+    they would be 40-100 % too long."""
+    b = bench.measure(shared_file("cmu_bvh/131_01.bvh"), stride=40, heights_m=(1.05,),
+                      depths_m=(2.2,))
+    for height in bench.BONE_HEIGHTS_M:
+        for m in bench.METHODS:
+            mean_own, _ = b.bones[(m, height, False, True)]
+            mean_adult, _ = b.bones[(m, height, False, False)]
+            assert mean_own < 0.05, (m, height, mean_own)
+            assert mean_adult > 0.3
+            # with a child's proportions a uniform scale cannot fit every bone, but it is
+            # much nearer than the adult body
+            assert b.bones[(m, height, True, True)][0] < 0.5 * b.bones[(m, height, True, False)][0]

@@ -36,8 +36,10 @@ def processed(tmp_path_factory: pytest.TempPathFactory):
     skeletons = SkeletonRepository(db)
     tracks = sorted(skeletons.tracks(run.id), key=lambda t: (-t.frames_valid, t.track_id))
     assert len(tracks) >= 2, "the clip shows two people"
-    skeletons.set_manual_role(run.id, tracks[0].track_id, "child")
-    skeletons.set_manual_role(run.id, tracks[1].track_id, "therapist")
+    from clinic_app.services.replacement import set_roles_and_replace
+
+    set_roles_and_replace(db, run.id, {tracks[0].track_id: "child",
+                                       tracks[1].track_id: "therapist"})
     results = session_measures(db, session_id)
     db.dispose()
     return results
@@ -58,6 +60,8 @@ def test_measures_of_a_processed_recording_are_finite_and_plausible(processed) -
     assert 0.1 < v["proximity_median"] < 6.0  # m, two people in one room
     assert m.coverage.total_frames == 100 and v["coverage_both"] > 50.0
     assert m.quality.median_confidence > 0.5
-    # the clip's "child" is an adult: bones far too long for the 1.10 m on record are flagged
-    assert "implausible-bones" in m.quality.flags
-    assert max(m.quality.bone_ratios.values()) > 1.4
+    # the clip's "child" is an adult, but every body is given its person's recorded height:
+    # the bones are a 1.10 m person's, not the model's adult ones (which were flagged before)
+    assert "implausible-bones" not in m.quality.flags
+    assert 0.7 < min(m.quality.bone_ratios.values()) <= max(m.quality.bone_ratios.values()) < 1.4
+    assert processed[0].role_flags == ()  # the roles were confirmed
