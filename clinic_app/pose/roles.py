@@ -211,14 +211,24 @@ class RoleAssigner:
 
     # -- the evidence, judged over each track ------------------------------------------------
     def participants(self, exclude: set[int] = frozenset()) -> list[int]:  # type: ignore[assignment]
-        """Tracks seen long enough to be a session's participant, most seen first."""
+        """Tracks seen long enough to be a session's participant: the often seen ones first,
+        larger in the image first, then the others, most seen first."""
         tracks = [t for t in self.evidence if t not in exclude]
         if not tracks:
             return []
         most = max(self.evidence[t].seen for t in self.evidence)
         need = max(self.params.min_participant_s * self.fps, self.params.participant_share * most)
         keep = [t for t in tracks if self.evidence[t].seen >= need]
-        return sorted(keep, key=lambda t: (-self.evidence[t].seen, t))
+
+        def key(t: int) -> tuple[int, float, int, int]:
+            # seen in at least half as many frames as the most-seen: larger in the image first
+            # (a bystander at the back of the room is as present as the child but smaller)
+            ev = self.evidence[t]
+            often = ev.seen * 2 >= most
+            size = ev.box_height_px / ev.seen if ev.seen else 0.0
+            return (0 if often else 1, -size if often else 0.0, -ev.seen, t)
+
+        return sorted(keep, key=key)
 
     def suit_evidence(self, tid: int) -> tuple[float, float]:
         """(share of frames whose torso is mostly suit, mean share of torso pixels)."""
@@ -422,8 +432,9 @@ class RoleAssigner:
         rest_cue = RoleCue.STATURE
         if child_free and free and Role.THERAPIST.value not in self.heights:
             rest_cue = RoleCue.REGISTERED
-            main = free[0]  # only the child registered: the main long track is the child
-            second = self.evidence[free[1]].seen if len(free) > 1 else 0
+            # only the child registered: the main long track is the child
+            main = max(free, key=lambda t: (self.evidence[t].seen, -t))
+            second = max((self.evidence[t].seen for t in free if t != main), default=0)
             conf = 1.0 - second / max(1, self.evidence[main].seen)
             cue = RoleCue.ONLY_PERSON if len(free) == 1 else RoleCue.REGISTERED
             out[main] = RoleDecision(Role.CHILD.value, cue.value, float(max(conf, 0.5)),
@@ -435,6 +446,7 @@ class RoleAssigner:
             decided = self._geometry(free[0], free[1])
             if decided is not None:
                 out.update(decided)
+                rest_cue = RoleCue.GEOMETRY
                 free = [t for t in free if t not in decided]
                 child_free = therapist_free = False
         if (child_free or therapist_free) and len(free) == 1 and not (

@@ -198,5 +198,5 @@ def test_short_tracks_are_no_participants_and_block_nothing():
                          None)
     for _ in range(7):
         assigner.observe([_person(3, (0, 0, 700, 720))], None)
-    assert assigner.participants() == [1, 2]
+    assert assigner.participants() == [2, 1]  # larger in the image first
     assert assigner.decide()[3][:2] == ("unknown", RoleCue.SHORT)
