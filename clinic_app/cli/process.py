@@ -24,6 +24,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--placement", choices=[m.value for m in PlacementMethod],
                         help="how people are placed in 3D (default crmh-p)")
     parser.add_argument("--backend", default="blazepose", help="pose backend (default blazepose)")
+    parser.add_argument("--focal-model", choices=["auto", "paper"], default=None,
+                        help="crmh-p's camera model: auto (the camera's calibration, else its "
+                        "self-calibration from the people, else a default camera; the default) "
+                        "or paper (the paper's Kinect set-up)")
     parser.add_argument("--max-long-side", type=int, metavar="PX",
                         help="scale frames so their long side is at most PX (faster; 0: full size; "
                         "default: the settings' processing size)")
@@ -54,13 +58,30 @@ def _progress(quiet: bool):
     return show
 
 
+def camera_notes(runs: list) -> list[str]:
+    """One line per distinct camera model of `runs`: where it came from, in plain words
+    ("Warning: " first where the camera is not calibrated)."""
+    out: list[str] = []
+    for run in runs:
+        cam = (run.parameters.get("placement") or {}).get("camera") or {}
+        if not cam.get("sentence"):
+            continue
+        line = ("" if cam.get("calibrated") else "Warning: ") + str(cam["sentence"])
+        if cam.get("note"):
+            line += " " + str(cam["note"])
+        text = f"recording {run.recording_id}: {line}"
+        if text not in out:
+            out.append(text)
+    return out
+
+
 def _process(args: argparse.Namespace) -> int:
     from clinic_app.cli._output import print_json, print_table, to_jsonable
     from clinic_app.domain.task import TaskContext
     from clinic_app.services import processing
 
     db = open_db(args)
-    changes: dict = {"max_frames": args.max_frames}
+    changes: dict = {"max_frames": args.max_frames, "focal_model": args.focal_model}
     if args.swap_window is not None:
         changes["swap_window_s"] = args.swap_window
     if args.max_long_side is not None:
@@ -86,6 +107,8 @@ def _process(args: argparse.Namespace) -> int:
         print_json(runs)
     else:
         print_table([to_jsonable(r) for r in runs], COLUMNS, HEADERS)
+    for note in camera_notes(runs):  # on stderr beside --json, which stays parseable
+        print(note, file=sys.stderr if args.json else sys.stdout)
     for line in failures:
         print(f"Error: {line}", file=sys.stderr)
     return 1 if failures else 0

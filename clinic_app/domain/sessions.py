@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import datetime as dt
 from dataclasses import dataclass
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -31,6 +32,19 @@ class Camera:
     height: int | None = None
     intrinsics: CameraIntrinsics | None = None
     distortion: tuple[float, ...] | None = None
+    #: What kind of camera it is (domain.camera_kinds), for its field-of-view prior.
+    kind: str | None = None
+    #: Where the intrinsics came from: "manual", "checkerboard", "pose2sim", "people"
+    #: (self-calibrated from the people's recorded heights); None without intrinsics.
+    calibration_source: str | None = None
+    #: The calibration's evidence and uncertainty as plain JSON (for "people": focal and
+    #: camera height/tilt with their standard deviations, the sessions and frames used).
+    calibration: dict[str, Any] | None = None
+
+    @property
+    def calibrated(self) -> bool:
+        """True for intrinsics measured with a target or typed in (better than the people)."""
+        return self.intrinsics is not None and self.calibration_source != "people"
 
 
 @dataclass(frozen=True)

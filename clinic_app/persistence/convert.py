@@ -68,6 +68,9 @@ def camera(row: m.CameraRow) -> Camera:
         height=row.height,
         intrinsics=intrinsics,
         distortion=tuple(float(v) for v in row.distortion) if row.distortion else None,
+        kind=row.kind,
+        calibration_source=row.calibration_source,
+        calibration=dict(row.calibration) if row.calibration else None,
     )
 
 

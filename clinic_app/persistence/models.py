@@ -105,6 +105,11 @@ class CameraRow(Base):
     intrinsics_height: Mapped[int | None] = mapped_column(Integer)
     #: OpenCV distortion coefficients (k1, k2, p1, p2[, k3...]) as a JSON list.
     distortion: Mapped[list[float] | None] = mapped_column(JSON)
+    #: domain.camera_kinds name (its field-of-view prior); NULL: the default kind.
+    kind: Mapped[str | None] = mapped_column(String(32))
+    #: Where the intrinsics came from (domain.sessions.Camera.calibration_source).
+    calibration_source: Mapped[str | None] = mapped_column(String(32))
+    calibration: Mapped[dict[str, Any] | None] = mapped_column(JSON)
     created_at: Mapped[dt.datetime] = mapped_column(DateTime, default=utcnow)
 
 

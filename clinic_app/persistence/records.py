@@ -19,7 +19,7 @@ from sqlalchemy.orm import Session
 from clinic_app.domain.errors import DuplicateError, NotFound
 from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.patients import HeightRecord, Patient
-from clinic_app.domain.sessions import Camera, SessionRecording, TherapySession
+from clinic_app.domain.sessions import Camera, CameraIntrinsics, SessionRecording, TherapySession
 from clinic_app.persistence import convert
 from clinic_app.persistence import models as m
 
@@ -224,10 +224,36 @@ def insert_camera(s: Session, camera: Camera) -> Camera:
         intrinsics_width=intr.width if intr else None,
         intrinsics_height=intr.height if intr else None,
         distortion=list(camera.distortion) if camera.distortion is not None else None,
+        kind=camera.kind,
+        calibration_source=camera.calibration_source,
+        calibration=camera.calibration,
     )
     s.add(row)
     _flush_unique(s, f"A camera named {camera.name!r} already exists.")
     return convert.camera(row)
+
+
+def update_camera_calibration(s: Session, camera_id: int, intrinsics: CameraIntrinsics | None,
+                              source: str | None, calibration: dict[str, Any] | None) -> Camera:
+    """Replace a camera's intrinsics and their provenance (one transaction with the caller's)."""
+    row = s.get(m.CameraRow, camera_id)
+    if row is None:
+        raise NotFound(f"There is no camera {camera_id}.")
+    k = intrinsics
+    row.fx, row.fy = (k.fx, k.fy) if k else (None, None)
+    row.cx, row.cy = (k.cx, k.cy) if k else (None, None)
+    row.intrinsics_width, row.intrinsics_height = (k.width, k.height) if k else (None, None)
+    row.calibration_source, row.calibration = source, calibration
+    s.flush()
+    return convert.camera(row)
+
+
+def set_recording_camera(s: Session, recording_id: int, camera_id: int | None) -> None:
+    row = s.get(m.RecordingRow, recording_id)
+    if row is None:
+        raise NotFound(f"There is no recording {recording_id}.")
+    row.camera_id = camera_id
+    s.flush()
 
 
 def list_cameras(s: Session) -> list[Camera]:

@@ -110,9 +110,19 @@ def add_camera(
     height: int | None = None,
     intrinsics: CameraIntrinsics | None = None,
     distortion: Sequence[float] | None = None,
+    kind: str | None = None,
+    calibration_source: str | None = None,
 ) -> Camera:
-    """A camera by name, with its image size in px and, if known, intrinsics and distortion."""
+    """A camera by name, with its image size in px and, if known, intrinsics and distortion.
+
+    kind: domain.camera_kinds (its field-of-view prior where it has no intrinsics);
+    calibration_source: where the intrinsics came from ("manual" when not said).
+    """
+    from clinic_app.domain.camera_kinds import camera_kind
+
     name = _camera_name(name)
+    if kind is not None:
+        kind = camera_kind(kind).name
     _positive(width, "image width")
     _positive(height, "image height")
     if intrinsics is not None:
@@ -130,7 +140,8 @@ def add_camera(
             raise DuplicateError(f"A camera named {name!r} already exists.")
         return records.insert_camera(
             s, Camera(id=None, name=name, width=width, height=height,
-                      intrinsics=intrinsics, distortion=dist)
+                      intrinsics=intrinsics, distortion=dist, kind=kind,
+                      calibration_source=(calibration_source or "manual") if intrinsics else None)
         )
 
 

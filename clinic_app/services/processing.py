@@ -73,6 +73,8 @@ class ProcessingOptions:
     max_long_side: int | None = None  # px; None: full resolution
     max_frames: int | None = None  # process only frames [0, max_frames)
     focal_px: float | None = None  # crmh only: the one focal length (default: camera fx)
+    #: None/"auto": the best camera model known (services.camera_model); "paper": the paper's
+    focal_model: str | None = None
     mu: float = 2.0
     tracker: TrackerParams = field(default_factory=TrackerParams)
     roles: RoleParams = field(default_factory=RoleParams)
@@ -114,46 +116,40 @@ def _heights(db: Database, session: Any) -> dict[str, float | None]:
     return out
 
 
-def _crmh_p_focal_model(db: Database, recording: Any, camera: Any,
-                        backend: str) -> tuple[Any, str]:
-    """CRMH-p's focal model and where it came from, in this order: the camera's own active
-    model ("camera"); else, for a camera with intrinsics, the model they imply for the backend's
-    body ("intrinsics", not stored; services.focal); else the general active model, the paper's
-    until the clinic fits its own ("general": the camera is uncalibrated)."""
-    from clinic_app.domain.errors import NotFound
-    from clinic_app.domain.focal import PAPER_FOCAL_MODEL
-    from clinic_app.services import focal, records
-
-    try:
-        model = records.active_focal_model(db, recording.camera_id)
-    except NotFound:
-        model = PAPER_FOCAL_MODEL
-    if camera is not None and model.camera_id == camera.id:
-        return model, "camera"
-    if camera is not None and camera.intrinsics is not None:
-        try:
-            return focal.intrinsics_model(camera, backend, width=recording.width,
-                                          height=recording.height), "intrinsics"
-        except InvalidInput:
-            pass  # a backend of unknown body size: the general model
-    return model, "general"
-
-
 def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any, dict[str, Any]]:
+    """The placer of a recording's run and its record: the method, the camera model and where
+    it came from (services.camera_model: the camera's own model or intrinsics, else the
+    people's self-calibration, else a default camera for the frame size)."""
     from clinic_app.geometry.placement import make_placer
     from clinic_app.services import records
+    from clinic_app.services.camera_model import choose_camera_model
 
     camera = records.get_camera(db, recording.camera_id) if recording.camera_id else None
-    intrinsics = camera.intrinsics if camera is not None else None
-    info: dict[str, Any] = {"method": opts.placement.value, "mu": opts.mu}
+    choice = choose_camera_model(db, camera, int(recording.width), int(recording.height),
+                                 backend=opts.backend, focal_model=opts.focal_model)
+    intrinsics = choice.intrinsics
+    info: dict[str, Any] = {"method": opts.placement.value, "mu": opts.mu,
+                            "camera": choice.as_json()}
     focal_model = None
     focal_px = opts.focal_px
     if opts.placement is PlacementMethod.CRMH_P:
-        focal_model, source = _crmh_p_focal_model(db, recording, camera, opts.backend)
+        focal_model, source = choice.focal_model, choice.source
+        if focal_model is None:  # a backend of unknown body size: intrinsics imply no model
+            from clinic_app.domain.errors import NotFound
+            from clinic_app.domain.focal import PAPER_FOCAL_MODEL
+
+            try:
+                focal_model = records.active_focal_model(db, None)
+            except NotFound:
+                focal_model = PAPER_FOCAL_MODEL
+            source = "general"
+            info["camera"]["sentence"] += (
+                f" The body size of the pose backend {opts.backend!r} is not known, so CRMH-p "
+                f"uses the general focal model {focal_model.name!r} instead.")
         info["focal_model"] = {"id": focal_model.id, "name": focal_model.name,
                                "slope": focal_model.slope, "intercept": focal_model.intercept,
                                "fit_method": focal_model.fit_method, "source": source}
-        if source == "general":
+        if not choice.calibrated or source == "general":
             info["focal_model"]["camera_calibrated"] = False
     elif opts.placement is PlacementMethod.CRMH and focal_px is None and intrinsics is not None:
         focal_px = 0.5 * (intrinsics.fx + intrinsics.fy)

@@ -220,9 +220,12 @@ def test_processing_uses_a_model_derived_from_the_cameras_intrinsics(database, r
     records.add_camera(database, "cam01", width=1088, height=1920, intrinsics=CAM01)
     rec = recording("cam01")
     placer, used = _placement_info(database, rec)
-    # intrinsics calibrated at 1088 x 1920, the video is 1080 x 1920: scaled to the video
-    f_video = 0.5 * (CAM01.fx * 1080 / 1088 + CAM01.fy)
+    # intrinsics calibrated at 1088 x 1920, the video is 1080 x 1920: 8 px of encoder padding,
+    # the same picture cropped: the focal length is kept (not stretched unevenly), and said so
+    f_video = 0.5 * (CAM01.fx + CAM01.fy)
     assert used["source"] == "intrinsics" and used["fit_method"] == "intrinsics"
+    camera = info_of(database, rec)["camera"]
+    assert "1088x1920" in camera["note"] and "1080x1920" in camera["note"]
     assert used["id"] is None and used["slope"] == pytest.approx(f_video / BODY_STATURE_M)
     assert placer.focal_model.slope == used["slope"]
     assert len(_models(database)) == 1  # derived for the run, not stored
@@ -235,10 +238,37 @@ def test_processing_prefers_the_cameras_own_model(database, recording):
     assert used["source"] == "camera" and used["id"] == own.id
 
 
-def test_uncalibrated_camera_falls_back_to_the_papers_model(database, recording):
-    _placer, used = _placement_info(database, recording("phone"))  # created without intrinsics
-    assert used["source"] == "general" and used["camera_calibrated"] is False
-    assert used["slope"] == PAPER_FOCAL_MODEL.slope and used["intercept"] == PAPER_FOCAL_MODEL.intercept
+def info_of(database, rec, **options):
+    from clinic_app.services.processing import ProcessingOptions, _placer
+
+    return _placer(database, rec, ProcessingOptions(placement=PlacementMethod.CRMH_P,
+                                                     **options))[1]
+
+
+def test_uncalibrated_camera_gets_a_default_camera_and_says_so(database, recording):
+    from clinic_app.domain.camera_kinds import camera_kind
+    from clinic_app.pose.blazepose import BODY_STATURE_M
+
+    rec = recording("phone")  # created without intrinsics
+    _placer, used = _placement_info(database, rec)
+    assert used["source"] == "default" and used["camera_calibrated"] is False
+    # a phone's field of view across the 1920 px side, principal point at the centre
+    f_default = camera_kind("phone").focal_px(1080, 1920)
+    assert 1100 < f_default < 1600
+    assert used["slope"] == pytest.approx(f_default / BODY_STATURE_M)
+    camera = info_of(database, rec)["camera"]
+    assert camera["calibrated"] is False and camera["sentence"].startswith("Camera not calibrated")
+    assert "±" in camera["sentence"] and 0.05 < camera["depth_uncertainty"] < 0.3
+
+
+def test_the_papers_model_stays_available_by_name(database, recording):
+    rec = recording("phone")
+    _placer, used = _placement_info(database, rec)
+    info = info_of(database, rec, focal_model="paper")
+    assert used["source"] == "default"
+    assert info["focal_model"]["source"] == "paper"
+    assert info["focal_model"]["slope"] == PAPER_FOCAL_MODEL.slope
+    assert info["focal_model"]["intercept"] == PAPER_FOCAL_MODEL.intercept
 
 
 # -- BlazePose's body, measured on real video --------------------------------------------------
