@@ -1,4 +1,5 @@
-"""`clinic-app cameras add|list|show`: the cameras that film sessions and their intrinsics.
+"""`clinic-app cameras add|list|show|self-calibrate`: the cameras that film sessions, their
+intrinsics, and a calibration estimated from the people of known height they filmed.
 
 Intrinsics (px) are typed in, read from a Pose2Sim calibration.toml, or computed by OpenCV from
 photos of a printed checkerboard. They serve the metric-height placement and give CRMH-p a
@@ -10,10 +11,13 @@ from __future__ import annotations
 import argparse
 
 from clinic_app.cli._db import add_json, open_db
+from clinic_app.domain.camera_kinds import CAMERA_KINDS, DEFAULT_CAMERA_KIND
 from clinic_app.domain.errors import InvalidInput
 
-COLUMNS = ["id", "name", "size", "fx", "fy", "cx", "cy", "intrinsics_size", "distortion"]
-HEADERS = ["id", "name", "image (px)", "fx", "fy", "cx", "cy", "calibrated at", "distortion"]
+COLUMNS = ["id", "name", "kind", "size", "fx", "fy", "cx", "cy", "intrinsics_size",
+           "calibration", "distortion"]
+HEADERS = ["id", "name", "kind", "image (px)", "fx", "fy", "cx", "cy", "calibrated at",
+           "calibration", "distortion"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -33,12 +37,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     add.add_argument("--board", default="9x6", metavar="COLSxROWS",
                      help="the board's inner corners (default 9x6)")
     add.add_argument("--square-mm", type=float, default=25.0, help="square size in mm (default 25)")
+    add.add_argument("--kind", choices=sorted(CAMERA_KINDS), default=None,
+                     help="what kind of camera (its field of view while uncalibrated; "
+                     f"default {DEFAULT_CAMERA_KIND})")
     add_json(add)
     add.set_defaults(handler=_add)
 
     ls = csub.add_parser("list", help="list cameras")
     add_json(ls)
     ls.set_defaults(handler=_list)
+
+    selfcal = csub.add_parser(
+        "self-calibrate",
+        help="estimate the camera's focal length, height and tilt from the people of known "
+        "height in its processed recordings, and place their runs again with it")
+    selfcal.add_argument("camera", help="name or id")
+    selfcal.add_argument("--no-replace", action="store_true",
+                         help="store the calibration only; do not place the runs again")
+    selfcal.add_argument("--bootstrap", type=int, default=40, metavar="N",
+                         help="bootstrap resamples for the uncertainty (default 40)")
+    add_json(selfcal)
+    selfcal.set_defaults(handler=_self_calibrate)
 
     show = csub.add_parser("show", help="a camera with its focal models")
     show.add_argument("camera", help="name or id")
@@ -68,6 +87,8 @@ def _row(camera) -> dict:
         "cx": k.cx if k else None,
         "cy": k.cy if k else None,
         "intrinsics_size": f"{k.width}x{k.height}" if k else None,
+        "kind": camera.kind,
+        "calibration": camera.calibration_source,
         "distortion": " ".join(f"{d:.4g}" for d in camera.distortion) if camera.distortion else None,
     }
 
@@ -123,7 +144,9 @@ def _add(args: argparse.Namespace) -> int:
     camera = records.add_camera(
         open_db(args), args.name,
         width=size[0] if size else None, height=size[1] if size else None,
-        intrinsics=intrinsics, distortion=distortion,
+        intrinsics=intrinsics, distortion=distortion, kind=args.kind,
+        calibration_source=("checkerboard" if args.checkerboard
+                            else "pose2sim" if args.from_pose2sim else "manual"),
     )
     if args.json:
         from clinic_app.cli._output import print_json
@@ -132,6 +155,31 @@ def _add(args: argparse.Namespace) -> int:
     else:
         how = f" with intrinsics ({source})" if source else " without intrinsics"
         print(f"Added camera {camera.id} {camera.name!r}{how}.")
+    return 0
+
+
+def _self_calibrate(args: argparse.Namespace) -> int:
+    from clinic_app.cli._output import print_json
+    from clinic_app.services.camera_calibration import calibrate_camera_from_people
+
+    result = calibrate_camera_from_people(open_db(args), args.camera,
+                                          replace=not args.no_replace, bootstrap=args.bootstrap)
+    if args.json:
+        print_json({"camera": result.camera, "runs_used": result.runs_used,
+                    "replaced": result.replaced})
+        return 0
+    p = result.pose
+    print(f"Camera {result.camera.name!r} calibrated from the people's heights "
+          f"({p.n_observations} standing frames of {len(result.runs_used)} run(s)):")
+    print(f"  focal length {p.focal_px:.0f} ± {p.focal_sd_px:.0f} px, camera {p.height_m:.2f} ± "
+          f"{p.height_sd_m:.2f} m above the floor, tilted {p.pitch_deg:.1f} ± "
+          f"{p.pitch_sd_deg:.1f}° down, rolled {p.roll_deg:.1f} ± {p.roll_sd_deg:.1f}°")
+    if p.prior_decided:
+        print("  Warning: the camera is nearly level, so the people barely tell its focal "
+              "length; the value is mostly the prior for its kind. Calibrate it with a "
+              "checkerboard for better distances.")
+    for run in result.replaced:
+        print(f"  recording {run.recording_id}: placed again as run {run.id}")
     return 0
 
 

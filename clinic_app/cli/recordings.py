@@ -1,4 +1,4 @@
-"""`clinic-app recordings import|list|show`: video files of therapy sessions."""
+"""`clinic-app recordings import|list|show|set-camera`: video files of therapy sessions."""
 
 from __future__ import annotations
 
@@ -27,6 +27,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_json(ls)
     ls.set_defaults(handler=_list)
 
+    cam = rsub.add_parser(
+        "set-camera",
+        help="attach or replace the camera that filmed a recording; its finished run is placed "
+        "again from the stored keypoints (no model run)")
+    cam.add_argument("recording_id", type=int)
+    cam.add_argument("camera", help="a known camera's name (see `clinic-app cameras list`)")
+    cam.add_argument("--no-replace", action="store_true",
+                     help="attach only; do not place the finished run again")
+    add_json(cam)
+    cam.set_defaults(handler=_set_camera)
+
     show = rsub.add_parser("show", help="one recording")
     show.add_argument("recording_id", type=int)
     add_json(show)
@@ -52,6 +63,27 @@ def _import(args: argparse.Namespace) -> int:
     else:
         print(f"Imported {Path(rec.file_path).name} as recording {rec.id}: {rec.frame_count} "
               f"frames at {rec.fps:g} fps, {rec.width}x{rec.height}, {rec.duration_s:.1f} s.")
+    return 0
+
+
+def _set_camera(args: argparse.Namespace) -> int:
+    from clinic_app.cli.process import camera_notes
+    from clinic_app.services.camera_calibration import set_recording_camera
+
+    rec, note, runs = set_recording_camera(open_db(args), args.recording_id, args.camera,
+                                           replace=not args.no_replace)
+    if args.json:
+        from clinic_app.cli._output import print_json
+
+        print_json({"recording": rec, "note": note, "runs": runs})
+        return 0
+    print(f"Recording {rec.id} is now filmed by camera {args.camera!r}.")
+    if note:
+        print(f"Note: {note}")
+    for run in runs:
+        print(f"Placed again as run {run.id}.")
+    for line in camera_notes(runs):
+        print(line)
     return 0
 
 

@@ -153,9 +153,12 @@ def _finished(db: Database, run_id: int) -> ProcessingRun:
 
 
 def replace_with_roles(db: Database, run_id: int, *,
-                       task: TaskContext | None = None) -> ProcessingRun:
+                       task: TaskContext | None = None,
+                       placement: tuple[Any, dict[str, Any]] | None = None) -> ProcessingRun:
     """A new finished run: `run_id`'s people placed with the heights of their final roles.
 
+    placement: (placer, its record) to place with instead of the run's own (a camera attached
+    or calibrated since: services.camera_calibration); the new run records it.
     Raises InvalidInput for a run that is not finished (resume it first) or holds no person.
     """
     from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
@@ -169,7 +172,10 @@ def replace_with_roles(db: Database, run_id: int, *,
         raise InvalidInput(f"Run {run_id} holds no person to place again.")
     recording = records.get_recording(db, run.recording_id)
     params = dict(run.parameters)
-    placer = placer_from_parameters(params.get("placement") or {"method": run.placement.value})
+    if placement is not None:
+        placer, params["placement"] = placement
+    else:
+        placer = placer_from_parameters(params.get("placement") or {"method": run.placement.value})
     heights: dict[str, float | None] = params.get("heights_m") or {}
     filter_params = params.get("filter")
     image_size = (int(recording.width), int(recording.height))

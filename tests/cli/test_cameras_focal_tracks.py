@@ -52,7 +52,7 @@ def test_cameras_add_list_show(cli):
     listed = run_json(cli, "cameras", "list")
     assert [c["name"] for c in listed] == ["cam01", "phone", "room 2"]  # by name
     code, out, _ = cli("cameras", "list")
-    assert code == 0 and out.split()[:3] == ["id", "name", "image"] and "1681.245" in out
+    assert code == 0 and out.split()[:4] == ["id", "name", "kind", "image"] and "1681.245" in out
     shown = run_json(cli, "cameras", "show", "cam01")
     assert shown["camera"]["id"] == 2 and shown["focal_models"] == []
     code, out, _ = cli("cameras", "show", "2")
