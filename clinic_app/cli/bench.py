@@ -6,7 +6,8 @@ import argparse
 import importlib
 
 #: name -> module under clinic_app.benchmarks
-BENCHMARKS = ("storage", "placement", "pose", "children", "metrics", "report", "gui")
+BENCHMARKS = ("storage", "placement", "pose", "children", "metrics", "report", "gui",
+              "calibration")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
