@@ -264,7 +264,9 @@ def run(args: argparse.Namespace) -> int:
               f"{p.n_observations} standing frames; camera height {p.height_m:.2f} ± "
               f"{p.height_sd_m:.2f} m (truth {h:.2f}), tilt {p.pitch_deg:.1f} ± "
               f"{p.pitch_sd_deg:.1f}° (truth {pitch:.1f}), roll {p.roll_deg:.1f} ± "
-              f"{p.roll_sd_deg:.1f}° (truth {roll:.1f})")
+              f"{p.roll_sd_deg:.1f}° (truth {roll:.1f})"
+              + ("; f kept from the phone prior: the people did not narrow it"
+                 if p.focal_from_prior else ""))
         if r.get("note"):
             print(f"  note: {r['note']}")
     if not args.no_mmasd and (data / "mmasd").is_dir():
@@ -277,6 +279,7 @@ def run(args: argparse.Namespace) -> int:
                 print(f"  {clip}: fx {pose.focal_px:.0f} ± {pose.focal_sd_px:.0f} px "
                       f"(prior {pose.prior_focal_px:.0f}), height {pose.height_m:.2f} ± "
                       f"{pose.height_sd_m:.2f} m, tilt {pose.pitch_deg:.1f}°, "
-                      f"{pose.n_observations} frames")
+                      f"{pose.n_observations} frames"
+                      + (" (f from the prior)" if pose.focal_from_prior else ""))
     print(f"\nelapsed {time.perf_counter() - started:.1f} s")
     return 0

@@ -175,9 +175,9 @@ def _self_calibrate(args: argparse.Namespace) -> int:
           f"{p.height_sd_m:.2f} m above the floor, tilted {p.pitch_deg:.1f} ± "
           f"{p.pitch_sd_deg:.1f}° down, rolled {p.roll_deg:.1f} ± {p.roll_sd_deg:.1f}°")
     if p.prior_decided:
-        print("  Warning: the camera is nearly level, so the people barely tell its focal "
-              "length; the value is mostly the prior for its kind. Calibrate it with a "
-              "checkerboard for better distances.")
+        print("  Warning: the people did not narrow the focal length (a nearly level camera, "
+              "or people filmed at one distance only), so the default camera's focal length "
+              "for its kind is kept. Calibrate it with a checkerboard for better distances.")
     for run in result.replaced:
         print(f"  recording {run.recording_id}: placed again as run {run.id}")
     return 0

@@ -61,14 +61,13 @@ def _progress(quiet: bool):
 def camera_notes(runs: list) -> list[str]:
     """One line per distinct camera model of `runs`: where it came from, in plain words
     ("Warning: " first where the camera is not calibrated)."""
+    from clinic_app.services.camera_model import camera_line
+
     out: list[str] = []
     for run in runs:
-        cam = (run.parameters.get("placement") or {}).get("camera") or {}
-        if not cam.get("sentence"):
+        line = camera_line(run.parameters)
+        if line is None:
             continue
-        line = ("" if cam.get("calibrated") else "Warning: ") + str(cam["sentence"])
-        if cam.get("note"):
-            line += " " + str(cam["note"])
         text = f"recording {run.recording_id}: {line}"
         if text not in out:
             out.append(text)

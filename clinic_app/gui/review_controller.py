@@ -114,10 +114,24 @@ class ReviewController(QObject):
         v.video.set_image(None, None)
         v.view3d.reset_view()
         v.top_view.reset_view()
-        v.title.setText(f"{recording.file_path}  \u00b7  run {run_id}  \u00b7  "
-                        f"{len(series)} tracked people")
+        title = f"{recording.file_path}  \u00b7  run {run_id}  \u00b7  {len(series)} tracked people"
+        camera = self._camera_line(run_id)
+        v.title.setText(f"{title}\n{camera}" if camera else title)
         self._update_coverage()
         self.show_frame(0)
+
+    def _camera_line(self, run_id: int | None) -> str | None:
+        """Where the run's camera model came from, in plain words (services.camera_model)."""
+        from clinic_app.domain.errors import ClinicError
+        from clinic_app.persistence.repositories import RunRepository
+        from clinic_app.services.camera_model import camera_line
+
+        if self.db is None or run_id is None:
+            return None
+        try:
+            return camera_line(RunRepository(self.db).get_run(int(run_id)).parameters)
+        except ClinicError:
+            return None
 
     def _update_coverage(self) -> None:
         child = np.zeros(self.frame_count, bool)

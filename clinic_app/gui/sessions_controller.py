@@ -20,7 +20,12 @@ from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.ids import stored_id
 from clinic_app.domain.sessions import SessionRecording, TherapySession
 from clinic_app.gui.errors import accept_when_done, show_error
-from clinic_app.gui.sessions_view import ImportPreviewDialog, SessionDialog, SessionsView
+from clinic_app.gui.sessions_view import (
+    ImportPreviewDialog,
+    SessionDialog,
+    SessionsView,
+    SetCameraDialog,
+)
 
 log = logging.getLogger(__name__)
 
@@ -39,7 +44,7 @@ class SessionsController(QObject):
         self._default_camera = default_camera or (lambda: "")
         self._sessions: list[TherapySession] = []
         self._recordings: list[SessionRecording] = []
-        self.dialog: SessionDialog | ImportPreviewDialog | None = None
+        self.dialog: SessionDialog | ImportPreviewDialog | SetCameraDialog | None = None
         self._patient_codes: dict[int, str] = {}
         v = view
         v.child.currentIndexChanged.connect(lambda _i: self.load_sessions())
@@ -49,6 +54,7 @@ class SessionsController(QObject):
         v.recordings.files_dropped.connect(lambda paths: [self.open_import_preview(p) for p in paths[:1]])
         v.process_button.clicked.connect(self._process_selected)
         v.review_button.clicked.connect(self._review_selected)
+        v.camera_button.clicked.connect(self.open_set_camera_dialog)
         v.recordings.doubleClicked.connect(lambda _i: self._review_selected())
 
     # --- children and sessions --------------------------------------------------------------
@@ -250,6 +256,42 @@ class SessionsController(QObject):
         self.load_sessions()
         self.recording_imported.emit(rec)
         return rec
+
+    def open_set_camera_dialog(self) -> SetCameraDialog | None:
+        """Choose a known camera for the selected recording (names typed nowhere: only known
+        cameras are offered)."""
+        from clinic_app.services import records
+
+        rec = self.selected_recording()
+        if rec is None:
+            show_error(self.view, InvalidInput("Select a recording to set its camera."))
+            return None
+        cameras = records.list_cameras(self.db)
+        if not cameras:
+            show_error(self.view, InvalidInput(
+                "No camera is known yet; add one in Settings or with `clinic-app cameras add`."))
+            return None
+        d = SetCameraDialog(self.view)
+        d.recording.setText(f"{rec.file_path} ({rec.width}\u00d7{rec.height} px)")
+        for cam in cameras:
+            how = cam.calibration_source or "not calibrated"
+            d.camera.addItem(f"{cam.name} ({how})", cam.name)
+            if cam.id == rec.camera_id:
+                d.camera.setCurrentIndex(d.camera.count() - 1)
+        d.buttons.accepted.connect(
+            lambda: accept_when_done(
+                d, lambda: self.set_camera(stored_id(rec.id, "recording"), d.camera.currentData())))
+        self.dialog = d
+        d.open()
+        return d
+
+    def set_camera(self, recording_id: int, camera_name: str) -> list:
+        """Attach the camera and place the recording's finished run again; the new runs."""
+        from clinic_app.services.camera_calibration import set_recording_camera
+
+        _rec, _note, runs = set_recording_camera(self.db, int(recording_id), camera_name)
+        self.load_recordings()
+        return runs
 
     def _process_selected(self) -> None:
         rec = self.selected_recording()

@@ -95,6 +95,35 @@ class ImportPreviewDialog(QDialog):
             self.thumbnail.setPixmap(pixmap)
 
 
+class SetCameraDialog(QDialog):
+    """Choose the camera that filmed a recording; its finished run is placed again."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Camera of the recording")
+        self.recording = QLabel()
+        self.recording.setWordWrap(True)
+        self.camera = QComboBox()
+        self.camera.setToolTip("A known camera (add cameras with their calibration in Settings "
+                               "or with `clinic-app cameras add`)")
+        self.explanation = QLabel(
+            "The recording's finished run is placed again with this camera, from the stored "
+            "keypoints: the pose model does not run again, and the old run is kept.")
+        self.explanation.setWordWrap(True)
+        self.error = QLabel()
+        self.error.setStyleSheet("color: #b03a2e")
+        self.error.setWordWrap(True)
+        form = QFormLayout(self)
+        form.addRow("Recording", self.recording)
+        form.addRow("Camera", self.camera)
+        form.addRow(self.explanation)
+        form.addRow(self.error)
+        self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        self.buttons.button(QDialogButtonBox.StandardButton.Ok).setText("Set camera")
+        self.buttons.rejected.connect(self.reject)
+        form.addRow(self.buttons)
+
+
 class RecordingsTable(QTableWidget):
     """Recordings of the selected session; video files may be dropped on it to import them."""
 
@@ -139,6 +168,9 @@ class SessionsView(QWidget):
         self.process_button.setToolTip("Reconstruct both people in 3D; runs in the background (Ctrl+P)")
         self.review_button = QPushButton("Review")
         self.review_button.setToolTip("Watch the recording with the skeletons drawn over it (Ctrl+R)")
+        self.camera_button = QPushButton("Set camera\u2026")
+        self.camera_button.setToolTip("Attach or replace the camera that filmed the recording; "
+                                      "its run is placed again without running the model")
 
         top = QHBoxLayout()
         top.addWidget(QLabel("Child"))
@@ -150,7 +182,7 @@ class SessionsView(QWidget):
         rv = QVBoxLayout(rbox)
         rv.addWidget(self.recordings)
         rb = QHBoxLayout()
-        for b in (self.import_button, self.process_button, self.review_button):
+        for b in (self.import_button, self.process_button, self.review_button, self.camera_button):
             rb.addWidget(b)
         rb.addStretch(1)
         rv.addLayout(rb)

@@ -293,14 +293,26 @@ def filter_series(series: SkeletonSeries, params: FilterParams | None = None) ->
     )
     out = sf.filter_track(chunk)
     j = series.joints_3d.shape[1] if series.joints_3d.ndim == 3 else 0
+    out_frames = np.zeros(0, np.int32) if out is None else out.frames
+    scale = None
+    if series.body_scale is not None:
+        # one factor per frame of the filtered series, whose frames (gaps filled) differ from
+        # the raw ones: each filtered frame takes the factor of the nearest raw frame at or
+        # before it
+        raw = np.asarray(series.body_scale, np.float32)
+        at = np.searchsorted(series.frames, out_frames, side="right") - 1
+        scale = (raw[np.clip(at, 0, max(len(raw) - 1, 0))] if len(raw)
+                 else np.ones(len(out_frames), np.float32))
     if out is None:
         empty = np.zeros(0, np.int32)
         return dataclasses.replace(
             series, frames=empty, joints_3d=np.zeros((0, j, 3), np.float32),
             keypoints_2d=np.zeros((0, j, 2), np.float32), confidences=np.zeros((0, j), np.float32),
             boxes=np.zeros((0, 4), np.float32), valid=np.zeros(0, bool), filtered=True,
+            body_scale=None if scale is None else np.zeros(0, np.float32),
         )
     return dataclasses.replace(
         series, frames=out.frames, joints_3d=out.joints_3d, keypoints_2d=out.keypoints_2d,
         confidences=out.confidences, boxes=out.boxes, valid=out.valid, filtered=True,
+        body_scale=scale,
     )

@@ -81,6 +81,27 @@ _TEXT: dict[str, dict[str, str]] = {
     },
     "snapshot_caption": {"en": "frame {frame} ({time})", "pt": "imagem {frame} ({time})"},
     "methods": {"en": "Methods and data quality", "pt": "Métodos e qualidade dos dados"},
+    "camera_line": {"en": "Camera, recording {ids}: {what}", "pt": "Câmara, gravação {ids}: {what}"},
+    "camera_camera": {"en": "calibrated with people at known distances.",
+                      "pt": "calibrada com pessoas a distâncias conhecidas."},
+    "camera_intrinsics": {"en": "calibrated (measured intrinsics).",
+                          "pt": "calibrada (parâmetros intrínsecos medidos)."},
+    "camera_people": {"en": "not calibrated: distances estimated from the people's recorded "
+                            "heights, about ±{pct} % of each distance (±{m} m at 3 m).",
+                      "pt": "não calibrada: distâncias estimadas a partir das alturas registadas "
+                            "das pessoas, cerca de ±{pct} % de cada distância (±{m} m a 3 m)."},
+    "camera_default": {"en": "not calibrated: a typical camera of its kind was assumed; distances "
+                             "about ±{pct} % of each distance (±{m} m at 3 m).",
+                       "pt": "não calibrada: foi assumida uma câmara típica do seu tipo; "
+                             "distâncias cerca de ±{pct} % de cada distância (±{m} m a 3 m)."},
+    "camera_general": {"en": "not calibrated: the clinic's general focal model; distances may be "
+                             "off by an unknown amount.",
+                       "pt": "não calibrada: o modelo focal geral da clínica; as distâncias podem "
+                             "ter um erro desconhecido."},
+    "camera_paper": {"en": "the paper's focal model (its Kinect set-up); distances are right only "
+                           "for that set-up.",
+                     "pt": "o modelo focal do artigo (a sua Kinect); as distâncias só estão certas "
+                           "nessa montagem."},
     "methods_text": {
         "en": "Both people are reconstructed in 3D from the session video, frame by frame, by a "
               "pose backend, and placed in depth with CRMH-p: the depth of each person follows "

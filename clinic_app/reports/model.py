@@ -39,6 +39,11 @@ class ReportSession:
     coverage_both: float = float("nan")  # %
     median_confidence: float = float("nan")  # the child's landmarks, 0..1
     imitation_segments: int = 0  # segments with both people that the imitation measure scored
+    #: where the camera model came from (services.camera_model: camera, intrinsics, people,
+    #: general, default, paper; "" for runs recorded before it was kept) and the relative
+    #: depth uncertainty it implies (NaN where unknown)
+    camera_source: str = ""
+    camera_uncertainty: float = float("nan")
 
 
 @dataclass(frozen=True)

@@ -285,6 +285,27 @@ def _snapshots(data: ReportData, st, width: float) -> list:
             Image(io.BytesIO(png), width=width, height=width * 2.6 / 7.0)]
 
 
+def _camera_lines(data: ReportData) -> list[str]:
+    """Where each recording's camera model came from, in plain words (one line per kind)."""
+    import math
+
+    groups: dict[tuple[str, float], list[int]] = {}
+    for s in data.sessions:
+        if s.camera_source:
+            unc = round(s.camera_uncertainty, 3) if math.isfinite(s.camera_uncertainty) else math.nan
+            groups.setdefault((s.camera_source, unc), []).append(s.recording_id)
+    lines = []
+    for (source, unc), ids in groups.items():
+        pct = f"{100 * unc:.0f}" if math.isfinite(unc) else "?"
+        m = f"{3 * unc:.2f}" if math.isfinite(unc) else "?"
+        try:
+            what = i18n.text(data.lang, f"camera_{source}", pct=pct, m=m)
+        except KeyError:  # a source this version does not describe
+            continue
+        lines.append(i18n.text(data.lang, "camera_line", ids=", ".join(map(str, ids)), what=what))
+    return lines
+
+
 def _methods(data: ReportData, st, width: float) -> list:
     from reportlab.platypus import Paragraph
 
@@ -307,6 +328,7 @@ def _methods(data: ReportData, st, width: float) -> list:
     out = [Paragraph(_esc(t("methods")), st["h1"]), Paragraph(_esc(t("methods_text")), st["small"]),
            _table(rows, [0.11 * w, 0.04 * w, 0.12 * w, 0.1 * w, 0.19 * w, 0.08 * w, 0.1 * w,
                          0.07 * w, 0.06 * w, 0.13 * w], font_size=6.8)]
+    out += [Paragraph(_esc(line), st["small"]) for line in _camera_lines(data)]
     if data.unprocessed_days:
         days = ", ".join(fmt_date(d) for d in data.unprocessed_days)
         out.append(Paragraph(_esc(t("unprocessed", days=days)), st["small"]))

@@ -163,3 +163,14 @@ def choose_camera_model(db: Database, camera: Camera | None, width: int, height:
                 "self-calibrate`).")
     return CameraChoice("default", _derived(camera, k, backend, f"default {kind.name} camera "
                         f"({backend})"), k, rel, sentence)
+
+
+def camera_line(parameters: dict[str, Any]) -> str | None:
+    """A run's camera provenance in one line ("Warning: " first where the camera is not
+    calibrated), from its stored parameters; None for runs recorded before it was kept."""
+    info = parameters.get("placement") if isinstance(parameters, dict) else None
+    cam = info.get("camera") if isinstance(info, dict) else None
+    if not isinstance(cam, dict) or not cam.get("sentence"):
+        return None
+    line = ("" if cam.get("calibrated") else "Warning: ") + str(cam["sentence"])
+    return f"{line} {cam['note']}" if cam.get("note") else line

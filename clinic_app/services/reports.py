@@ -101,7 +101,19 @@ def report_session(r: RecordingMeasures) -> ReportSession:
         coverage_both=m.values.get("coverage_both", math.nan),
         median_confidence=m.quality.median_confidence,
         imitation_segments=len(m.imitation.segments) if m.imitation else 0,
+        **_camera(dict(r.run.parameters or {})),
     )
+
+
+def _camera(parameters: dict[str, Any]) -> dict[str, Any]:
+    """The run's camera provenance (services.camera_model) for the methods section."""
+    info = parameters.get("placement") if isinstance(parameters, dict) else None
+    cam = info.get("camera") if isinstance(info, dict) else None
+    if not isinstance(cam, dict):
+        return {}
+    unc = cam.get("depth_uncertainty")
+    return {"camera_source": str(cam.get("source", "")),
+            "camera_uncertainty": float(unc) if unc is not None else math.nan}
 
 
 def build_report_data(db: Database, child_code: str, *, date_from: dt.date | None = None,

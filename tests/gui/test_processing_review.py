@@ -102,6 +102,9 @@ def test_process_in_worker_then_review_and_correct_role(window, qtbot, database,
     assert window.tabs.currentWidget() is window.review_view
     review = window.review
     assert review.run_id == run.id and len(review.series) >= 2
+    # the header says the camera was not calibrated and what that means for distances
+    assert "Warning: Camera not calibrated" in window.review_view.title.text()
+    assert "±" in window.review_view.title.text()
     review.show_frame(10)
     overlays = window.review_view.video.overlays()
     assert len(overlays) >= 2

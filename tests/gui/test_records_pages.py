@@ -303,3 +303,31 @@ def test_unreadable_database_says_so_and_exits(tmp_path):
     assert proc.returncode != 0
     assert "is not a clinic database this application can read" in proc.stderr
     assert bad.read_bytes() == b"this is not SQLite" * 100  # nothing written over it
+
+
+def test_set_camera_dialog_offers_only_known_cameras_and_places_again(window, qtbot, database):
+    from clinic_app.domain.sessions import CameraIntrinsics
+
+    video = shared_file("pose2sim/multi_cam01.mp4")
+    _add_people(window)
+    s = window.sessions
+    s.select_child("C017")
+    d = s.open_new_session_dialog()
+    d.buttons.accepted.emit()
+    rec = s.import_recording(str(video))
+    records.add_camera(database, "tripod", intrinsics=CameraIntrinsics(1500, 1500, 544, 960,
+                                                                       1088, 1920))
+    records.add_camera(database, "landscape", intrinsics=CameraIntrinsics(1400, 1400, 960, 540,
+                                                                          1920, 1080))
+    window.sessions_view.recordings.selectRow(0)
+    dialog = s.open_set_camera_dialog()
+    names = [dialog.camera.itemData(i) for i in range(dialog.camera.count())]
+    assert names == ["landscape", "tripod"]  # only known cameras: no name can be mistyped
+    dialog.camera.setCurrentIndex(names.index("landscape"))
+    dialog.buttons.accepted.emit()  # another frame shape: refused in the dialog, nothing stored
+    assert dialog.isVisible() and "another shape" in dialog.error.text()
+    assert records.get_recording(database, rec.id).camera_id is None
+    dialog.camera.setCurrentIndex(names.index("tripod"))
+    dialog.buttons.accepted.emit()
+    assert not dialog.isVisible()
+    assert records.get_recording(database, rec.id).camera_id == records.get_camera(database, "tripod").id

@@ -93,6 +93,19 @@ def test_frames_never_listed_are_filled_too() -> None:
     np.testing.assert_allclose(out.joints_3d[4:6, 0, 0], [4.0, 5.0], atol=1e-5)
 
 
+def test_filled_frames_keep_one_body_scale_each() -> None:
+    import dataclasses
+
+    n = 10
+    frames = np.array([0, 1, 2, 3, 6, 7, 8, 9, 10, 11], np.int32)  # 4 and 5 filled
+    scale = np.array([1.0] * 4 + [0.6] * 6, np.float32)  # the body scaled to the height
+    series = dataclasses.replace(_series(np.zeros((n, J, 3)), np.ones(n, bool), frames=frames),
+                                 body_scale=scale)
+    out = filter_series(series, FilterParams(max_gap_s=0.1))
+    assert len(out.body_scale) == len(out.frames) == 12
+    np.testing.assert_allclose(out.body_scale[[3, 4, 5, 6]], [1.0, 1.0, 1.0, 0.6])
+
+
 def _chunk(series: SkeletonSeries, lo: int, hi: int) -> TrackChunk:
     k = (series.frames >= lo) & (series.frames < hi)
     return TrackChunk(track_id=0, role="child", role_cue="suit", convention="blazepose33",

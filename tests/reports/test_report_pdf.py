@@ -152,3 +152,20 @@ def test_progress_is_reported_and_a_cancelled_report_writes_nothing(history, tmp
     with pytest.raises(Cancelled):
         export_report(db, CHILD, tmp_path / "cancelled.pdf", task=stopper)
     assert not (tmp_path / "cancelled.pdf").exists()
+
+
+def test_methods_say_where_each_camera_model_came_from(history, tmp_path: Path) -> None:
+    from clinic_app.services.camera_calibration import set_recording_camera
+
+    db, _days = history
+    recording = records.list_recordings(db)[-1]
+    records.add_camera(db, "clinic phone", kind="phone")
+    (run,) = set_recording_camera(db, recording.id, "clinic phone")[2]
+    pct = round(100 * run.parameters["placement"]["camera"]["depth_uncertainty"])
+    for lang, words in (("en", "not calibrated: a typical camera of its kind was assumed"),
+                        ("pt", "não calibrada: foi assumida uma câmara típica")):
+        out = tmp_path / f"{lang}.pdf"
+        export_report(db, CHILD, out, lang=lang)
+        text = " ".join(_text(out)[0].split())
+        assert f"recording {recording.id}: {words}" in text.replace("gravação", "recording")
+        assert f"±{pct} %" in text

@@ -4,8 +4,8 @@ Intrinsics stored before this revision were typed in or read from a calibration 
 they are marked "manual": they win over a calibration from the people's heights.
 
 Revision ID: 20261214_camera_calibration
-Revises: 20261212_run_measures
-Create Date: 2026-12-14 23:30:00+00:00
+Revises: 20261214_role_confidence
+Create Date: 2026-12-14 23:45:00+00:00
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import sqlalchemy as sa
 from alembic import op
 
 revision: str = '20261214_camera_calibration'
-down_revision: str | None = '20261212_run_measures'
+down_revision: str | None = '20261214_role_confidence'
 branch_labels: str | Sequence[str] | None = None
 depends_on: str | Sequence[str] | None = None
 
