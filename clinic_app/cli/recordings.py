@@ -56,13 +56,19 @@ def _print(args: argparse.Namespace, recordings: list) -> None:
 def _import(args: argparse.Namespace) -> int:
     from clinic_app.services import records
 
-    rec = records.import_recording(open_db(args), args.session_id, args.path,
-                                   camera_name=args.camera)
+    db = open_db(args)
+    known = [c.name for c in records.list_cameras(db)]
+    rec = records.import_recording(db, args.session_id, args.path, camera_name=args.camera)
     if args.json:
         _print(args, [rec])
     else:
         print(f"Imported {Path(rec.file_path).name} as recording {rec.id}: {rec.frame_count} "
               f"frames at {rec.fps:g} fps, {rec.width}x{rec.height}, {rec.duration_s:.1f} s.")
+        if args.camera and args.camera.strip() not in known:
+            listed = ", ".join(known) if known else "none"
+            print(f"Note: camera {args.camera.strip()!r} was new and was added without "
+                  f"calibration (known cameras were: {listed}); if the name was mistyped, "
+                  "attach the right one with `clinic-app recordings set-camera`.")
     return 0
 
 

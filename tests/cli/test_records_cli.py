@@ -166,3 +166,14 @@ def test_update_archive_correct_delete(cli):
     assert run_json(cli, "heights", "list", "C1") == []
     actions = [e["action"] for e in run_json(cli, "patients", "history", "C1")]
     assert actions == ["create", "update", "archive", "restore", "create", "update", "delete"]
+
+
+def test_import_with_a_new_camera_name_says_it_was_added(cli):
+    assert cli("patients", "add", "C018", "--role", "child")[0] == 0
+    session = run_json(cli, "sessions", "add", "C018", "--date", "2025-03-02")[0]
+    assert cli("cameras", "add", "room 2 phone")[0] == 0
+    video = shared_file("pose2sim/single_cam02.mp4")
+    code, out, _ = cli("recordings", "import", str(session["id"]), str(video), "--camera",
+                       "room 2 phnoe")
+    assert code == 0
+    assert "Note: camera 'room 2 phnoe' was new" in out and "known cameras were: room 2 phone" in out
