@@ -34,31 +34,27 @@ def _rotation(pitch: float) -> np.ndarray:
     return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
 
 
-@pytest.fixture
-def stored_run(database):
-    """A finished crmh-p run of a recording without camera: the child and the therapist walk
-    the CMU clip's motion across the room, seen by a camera of F_TRUE px, CAMERA_H m above the
-    floor, pitched PITCH degrees down."""
+CHILD_WALK = (CHILD_H, "child", -0.8, 3.0, 1.0, 2.5)  # height, role, x0, z0, dx, dz (m)
+THERAPIST_WALK = (THERAPIST_H, "therapist", 0.8, 6.0, -1.2, -2.5)
+
+
+def _store_run(db, day: str, video, people, seed: int = 3):
+    """A session on `day` with a recording of `video` (no camera) and a finished crmh-p run of
+    `people` walking the CMU clip's motion across the room, seen by a camera of F_TRUE px,
+    CAMERA_H m above the floor, pitched PITCH degrees down: (recording, run)."""
     from clinic_app.benchmarks.placement import _body
     from clinic_app.io.bvh import read_bvh
     from clinic_app.services.processing import ProcessingOptions, _placer
 
     motion = read_bvh(shared_file("cmu_bvh/131_01.bvh"))
-    records.register_patient(database, "C1", "child")
-    records.register_patient(database, "T1", "therapist")
-    records.add_height(database, "C1", "2026-01-05", CHILD_H)
-    records.add_height(database, "T1", "2026-01-05", THERAPIST_H)
-    session = records.create_session(database, "C1", "T1", "2026-02-01")
-    recording = records.import_recording(database, session.id,
-                                         shared_file("pose2sim/single_cam01.mp4"))
-    placer, info = _placer(database, recording, ProcessingOptions(placement=PlacementMethod.CRMH_P))
+    session = records.create_session(db, "C1", "T1", day)
+    recording = records.import_recording(db, session.id, video)
+    _placer_, info = _placer(db, recording, ProcessingOptions(placement=PlacementMethod.CRMH_P))
     frames = np.arange(0, motion.frame_count, 2)
     r = _rotation(math.radians(PITCH))
-    rng = np.random.default_rng(3)
+    rng = np.random.default_rng(seed)
     chunks = []
-    for track, (h, role, x0, z0, dx, dz) in enumerate(
-            [(CHILD_H, "child", -0.8, 3.0, 1.0, 2.5), (THERAPIST_H, "therapist", 0.8, 6.0, -1.2, -2.5)],
-            start=1):
+    for track, (h, role, x0, z0, dx, dz) in enumerate(people, start=1):
         rel = _body(motion, frames, h, proportions=True)
         s = np.linspace(0.0, 1.0, len(rel))
         t = np.stack([x0 + dx * s, CAMERA_H - rel[:, :, 1].max(1), z0 + dz * s], -1)
@@ -74,11 +70,28 @@ def stored_run(database):
             valid=np.ones(len(frames), bool)))
     params = {"placement": info, "heights_m": {"child": CHILD_H, "therapist": THERAPIST_H},
               "filter": None}
-    runs, skeletons = RunRepository(database), SkeletonRepository(database)
+    runs, skeletons = RunRepository(db), SkeletonRepository(db)
     run = runs.create_run(recording.id, "blazepose", "1", PlacementMethod.CRMH_P, params)
     skeletons.commit_chunk(run.id, 0, int(frames[-1]) + 1, chunks, None)
     runs.set_status(run.id, RunStatus.DONE)
-    return database, recording, runs.get_run(run.id)
+    return recording, runs.get_run(run.id)
+
+
+def _people(db) -> None:
+    records.register_patient(db, "C1", "child")
+    records.register_patient(db, "T1", "therapist")
+    records.add_height(db, "C1", "2026-01-05", CHILD_H)
+    records.add_height(db, "T1", "2026-01-05", THERAPIST_H)
+
+
+@pytest.fixture
+def stored_run(database):
+    """A finished crmh-p run of a recording without camera: the child and the therapist walk
+    across the room (_store_run)."""
+    _people(database)
+    recording, run = _store_run(database, "2026-02-01", shared_file("pose2sim/single_cam01.mp4"),
+                                [CHILD_WALK, THERAPIST_WALK])
+    return database, recording, run
 
 
 def _pelvis_z(db, run_id: int) -> dict[int, np.ndarray]:
@@ -225,3 +238,29 @@ def test_self_calibration_on_the_real_pose2sim_clip() -> None:
     assert abs(bias_people - bias_true) < 0.45 and rmse_people < rmse_true + 0.35
     _f, _rmse, bias_paper, _ = r["results"]["paper"]
     assert bias_paper < -2.0  # the paper's model puts him metres too near
+
+
+def test_a_camera_gathers_evidence_across_its_sessions(database) -> None:
+    """The child alone in one session, the therapist alone in another, both filmed by the
+    same camera: each session is weaker evidence than both together."""
+    _people(database)
+    first, run1 = _store_run(database, "2026-02-01", shared_file("pose2sim/single_cam01.mp4"),
+                             [CHILD_WALK], seed=4)
+    second, run2 = _store_run(database, "2026-03-01", shared_file("pose2sim/single_cam02.mp4"),
+                              [THERAPIST_WALK], seed=5)
+    records.add_camera(database, "room 3")
+    records.add_camera(database, "only first")
+    set_recording_camera(database, first.id, "room 3", replace=False)
+    set_recording_camera(database, second.id, "room 3", replace=False)
+
+    both = calibrate_camera_from_people(database, "room 3", bootstrap=20)
+
+    info = both.camera.calibration
+    assert info["sessions"] == sorted([first.session_id, second.session_id])
+    assert info["runs"] == [run1.id, run2.id] and len(both.replaced) == 2
+    assert both.pose.focal_px == pytest.approx(F_TRUE, rel=0.10)
+    set_recording_camera(database, first.id, "only first", replace=False)
+    alone = calibrate_camera_from_people(database, "only first", bootstrap=20, replace=False)
+    assert alone.camera.calibration["runs"] == [both.replaced[0].id]
+    assert alone.pose.n_observations < both.pose.n_observations
+    assert alone.pose.focal_sd_px > both.pose.focal_sd_px  # less evidence, a wider error bar
