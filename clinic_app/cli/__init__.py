@@ -3,7 +3,8 @@
 Each command group lives in its own module under clinic_app.cli with a
 `register(subparsers)` function; modules import only argparse and the domain at top level,
 and load services (and through them numpy, OpenCV, torch, Qt) inside their handlers, so that
-`clinic-app --help` starts fast. Exit codes: 0 done, 2 bad input, 1 unexpected failure.
+`clinic-app --help` starts fast. Exit codes: 0 done, 2 bad input, 1 a failure of ours or of
+the machine (cli._boundary turns each into a sentence).
 """
 
 from __future__ import annotations
@@ -11,11 +12,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
-import sys
 from collections.abc import Sequence
 
 from clinic_app import __version__
-from clinic_app.domain.errors import Cancelled, ClinicError
 
 #: Command modules, in the order `--help` lists them.
 COMMAND_MODULES = (
@@ -79,26 +78,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     if handler is None:
         parser.print_help()
         return 0
-    try:
-        result = handler(args)
-        return int(result or 0)
-    except Cancelled:
-        print("Stopped. What was finished is saved; run the same command again to resume.",
-              file=sys.stderr)
-        return 1
-    except ClinicError as exc:
-        print(f"Error: {exc.user_message}", file=sys.stderr)
-        if args.verbose and exc.details:
-            print(exc.details, file=sys.stderr)
-        return exc.exit_code
-    except KeyboardInterrupt:
-        print("Interrupted.", file=sys.stderr)
-        return 1
-    except Exception:  # noqa: BLE001 - the last line of defence prints and logs
-        log.exception("unexpected failure")
-        print(
-            "Error: something unexpected went wrong; nothing half-written was kept. "
-            "Run again with --verbose and send the output to your support contact.",
-            file=sys.stderr,
-        )
-        return 1
+    from clinic_app.cli._boundary import run_handler
+
+    return run_handler(lambda: handler(args), verbose=args.verbose)

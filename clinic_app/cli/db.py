@@ -66,15 +66,20 @@ def _backup(args: argparse.Namespace) -> int:
 
 def _restore(args: argparse.Namespace) -> int:
     from clinic_app.domain.errors import InvalidInput
-    from clinic_app.persistence.backup import restore_database
+    from clinic_app.persistence.backup import check_backup, restore_database
     from clinic_app.persistence.database import default_db_url, open_database
 
+    check_backup(args.path)  # a bad backup is refused before asking for anything
     if not args.yes:
-        raise InvalidInput("Restoring replaces everything in the database; add --yes to confirm.")
-    target = restore_database(args.path, args.db or default_db_url())
-    open_database(target).dispose()  # refuses a backup from a newer clinic_app; upgrades an older
-    return _report(args, {"restored": str(target), "from": str(args.path)},
-                   f"Restored {target} from {args.path}.")
+        raise InvalidInput("Restoring replaces everything in the database; add --yes to confirm "
+                           "(a copy of the current contents is kept beside it).")
+    target, safety = restore_database(args.path, args.db or default_db_url())
+    open_database(target).dispose()  # upgrades a backup from an older clinic_app
+    undo = (f" The previous contents are kept in {safety}; to undo, run: clinic-app db "
+            f"restore {safety} --yes" if safety else "")
+    return _report(args, {"restored": str(target), "from": str(args.path),
+                          "previous": str(safety) if safety else None},
+                   f"Restored {target} from {args.path}.{undo}")
 
 
 def _info(args: argparse.Namespace) -> int:

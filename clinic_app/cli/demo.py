@@ -27,6 +27,10 @@ CAMERA_NAME = "Pose2Sim cam_01"
 THERAPIST_CODE = "DEMO-T01"
 
 
+#: The demo's report file; being the demo's own, it is replaced on each run.
+DEFAULT_OUTPUT = Path("clinic_demo_report.pdf")
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "demo",
@@ -35,8 +39,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--video", type=Path, default=None,
                    help=f"recording to process (default: {DEFAULT_VIDEO})")
-    p.add_argument("-o", "--output", type=Path, default=Path("clinic_demo_report.pdf"),
-                   help="where to write the PDF report (default: ./clinic_demo_report.pdf)")
+    p.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT,
+                   help="where to write the PDF report (default: ./clinic_demo_report.pdf, "
+                   "replaced on each run)")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing report file")
     p.add_argument("--child-height", type=float, default=1.12, help="child's height in metres")
     p.add_argument("--therapist-height", type=float, default=1.72, help="therapist's height in metres")
     p.add_argument("--lang", choices=("en", "pt"), default="en")
@@ -108,7 +114,9 @@ def run(args: argparse.Namespace) -> int:
           f"{(run_.fps_measured or 0):.1f} fps, placement {run_.placement.value}")
     run_ = _roles_as_in_review(db, run_)
 
-    out = export_report(db, CHILD_CODE, args.output, lang=args.lang)
+    # the demo's own default file is replaced on each run; a path the user chose is not
+    out = export_report(db, CHILD_CODE, args.output, lang=args.lang,
+                        overwrite=args.overwrite or args.output == DEFAULT_OUTPUT)
     print(f"Report written: {Path(out).resolve()}")
     if not args.no_gui and _has_screen():
         from clinic_app.gui.app import run_app

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 
-from clinic_app.cli._db import add_json, open_db
+from clinic_app.cli._db import add_json, open_db, record_id
 
 COLUMNS = ["id", "measured_on", "height_m", "source"]
 HEADERS = ["id", "date", "height (m)", "source"]
@@ -30,14 +30,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     ls.set_defaults(handler=_list)
 
     cor = hsub.add_parser("correct", help="fix a mistyped height or date")
-    cor.add_argument("height_id", type=int)
+    cor.add_argument("height_id", type=record_id)
     cor.add_argument("--height", dest="height_m", metavar="M")
     cor.add_argument("--date", metavar="YYYY-MM-DD")
     add_json(cor)
     cor.set_defaults(handler=_correct)
 
     rm = hsub.add_parser("delete", help="remove a height entered by mistake")
-    rm.add_argument("height_id", type=int)
+    rm.add_argument("height_id", type=record_id)
     add_json(rm)
     rm.set_defaults(handler=_delete)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 
+from clinic_app.cli._db import record_id
 from clinic_app.domain.errors import InvalidInput
 
 
@@ -15,7 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "quality flags, computed from the stored skeletons of each processed "
                     "recording (its latest finished run).")
     which = parser.add_mutually_exclusive_group(required=True)
-    which.add_argument("--session", type=int, metavar="ID", help="one session")
+    which.add_argument("--session", type=record_id, metavar="ID", help="one session")
     which.add_argument("--child", metavar="CODE", help="every session of this child")
     parser.add_argument("--from", dest="date_from", metavar="YYYY-MM-DD",
                         help="with --child: sessions on or after this date")
@@ -23,6 +24,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         help="with --child: sessions on or before this date")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     parser.add_argument("--csv", metavar="PATH", help="also write one CSV row per recording")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="with --csv: replace an existing file")
     parser.set_defaults(handler=run)
 
 
@@ -81,6 +84,11 @@ def run(args: argparse.Namespace) -> int:
     if args.session is not None and (date_from or date_to):
         raise InvalidInput("--from and --to go with --child, not with --session.")
     db = open_db(args)
+    if args.csv:  # before the measures: a refused path costs no work
+        from clinic_app.services.outputs import checked_output
+
+        checked_output(db, args.csv, overwrite=args.overwrite, what="the CSV of measures",
+                       example="measures.csv")
     if args.session is not None:
         results = measures.session_measures(db, args.session)
         what = f"session {args.session}"
@@ -88,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
         results = measures.child_measures(db, args.child, date_from, date_to)
         what = args.child
     if args.csv:
-        path = measures.write_csv(results, args.csv)
+        path = measures.write_csv(results, args.csv, db=db, overwrite=args.overwrite)
     if args.json:
         print_json(_json_rows(results))
     elif not results:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from clinic_app.cli._db import add_json, open_db
+from clinic_app.cli._db import add_json, open_db, record_id
 from clinic_app.domain.processing import PlacementMethod
 
 COLUMNS = ["id", "recording_id", "status", "placement", "frames_done", "fps_measured", "error"]
@@ -19,8 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(resumes an unfinished run)",
     )
     target = parser.add_mutually_exclusive_group(required=True)
-    target.add_argument("recording_id", type=int, nargs="?", help="the recording to process")
-    target.add_argument("--session", type=int, metavar="ID", help="every recording of a session")
+    target.add_argument("recording_id", type=record_id, nargs="?", help="the recording to process")
+    target.add_argument("--session", type=record_id, metavar="ID", help="every recording of a session")
     parser.add_argument("--placement", choices=[m.value for m in PlacementMethod],
                         help="how people are placed in 3D (default crmh-p)")
     parser.add_argument("--backend", default="blazepose", help="pose backend (default blazepose)")

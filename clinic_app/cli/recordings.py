@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from clinic_app.cli._db import add_json, open_db
+from clinic_app.cli._db import add_json, open_db, record_id
 
 COLUMNS = ["id", "session_id", "fps", "frame_count", "width", "height", "duration_s", "file_path"]
 HEADERS = ["id", "session", "fps", "frames", "width", "height", "seconds", "file"]
@@ -16,14 +16,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     rsub = parser.add_subparsers(dest="recordings_command", metavar="ACTION", required=True)
 
     imp = rsub.add_parser("import", help="register a video file of a session")
-    imp.add_argument("session_id", type=int)
+    imp.add_argument("session_id", type=record_id)
     imp.add_argument("path", type=Path, help="the video file (.mp4, .avi, ...)")
     imp.add_argument("--camera", metavar="NAME", help="the camera that filmed it")
     add_json(imp)
     imp.set_defaults(handler=_import)
 
     ls = rsub.add_parser("list", help="recordings, oldest first")
-    ls.add_argument("--session", type=int, metavar="ID", help="only this session's")
+    ls.add_argument("--session", type=record_id, metavar="ID", help="only this session's")
     add_json(ls)
     ls.set_defaults(handler=_list)
 
@@ -39,7 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     cam.set_defaults(handler=_set_camera)
 
     show = rsub.add_parser("show", help="one recording")
-    show.add_argument("recording_id", type=int)
+    show.add_argument("recording_id", type=record_id)
     add_json(show)
     show.set_defaults(handler=_show)
 

@@ -12,6 +12,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "session, skeleton snapshots, methods and data quality, and your notes.")
     parser.add_argument("child", metavar="CHILD_CODE", help="the child's code")
     parser.add_argument("-o", "--output", required=True, metavar="PATH", help="the PDF to write")
+    parser.add_argument("--overwrite", action="store_true", help="replace an existing file")
     parser.add_argument("--from", dest="date_from", metavar="YYYY-MM-DD",
                         help="sessions on or after this date")
     parser.add_argument("--to", dest="date_to", metavar="YYYY-MM-DD",
@@ -35,6 +36,6 @@ def run(args: argparse.Namespace) -> int:
     db = open_db(args)
     path = export_report(db, args.child, args.output, date_from=date_from, date_to=date_to,
                          lang=args.lang, paper=args.paper,
-                         notes=args.notes.replace("\\n", "\n"))
+                         notes=args.notes.replace("\\n", "\n"), overwrite=args.overwrite)
     print(f"Wrote the report for {args.child} to {path}.")
     return 0

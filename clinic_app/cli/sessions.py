@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 
-from clinic_app.cli._db import add_json, open_db
+from clinic_app.cli._db import add_json, open_db, record_id
 
 HEADERS = ["id", "date", "child", "therapist", "activity", "notes"]
 COLUMNS = ["id", "session_date", "child", "therapist", "activity", "notes"]
@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     ls.set_defaults(handler=_list)
 
     show = ssub.add_parser("show", help="a session with its recordings")
-    show.add_argument("session_id", type=int)
+    show.add_argument("session_id", type=record_id)
     add_json(show)
     show.set_defaults(handler=_show)
 

@@ -42,10 +42,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _number(text: str, what: str, hint: str) -> int:
+    from clinic_app.domain.ids import MAX_ID
+
     try:
-        return int(str(text).strip())
+        value = int(str(text).strip())
     except ValueError:
         raise InvalidInput(f"A {what} is a number ({hint}), not {text!r}.") from None
+    if not 0 <= value <= MAX_ID:
+        raise InvalidInput(f"There is no {what} {value} ({hint}).")
+    return value
 
 
 def _print(args: argparse.Namespace, tracks: list) -> None:

@@ -57,6 +57,10 @@ class DatabaseTooNew(DatabaseError):
     exit_code = 2
 
 
+class StorageFull(ClinicError):
+    """The disk (or the user's quota) is full: nothing half-written was kept, free space."""
+
+
 class ModelFilesMissing(ClinicError):
     """A pose model file is missing or altered; the message names the command that fixes it."""
 

@@ -337,14 +337,9 @@ class PatientsController(QObject):
             self.view.facts.setText("")
             show_error(self.view, exc)
 
-        import inspect
-
-        takes_task = "task" in inspect.signature(export_report).parameters
-
         def work(task):
-            if takes_task:
-                return export_report(self.db, code, path, task=task)
-            return export_report(self.db, code, path)
+            # the save dialog has already asked before replacing an existing file
+            return export_report(self.db, code, path, task=task, overwrite=True)
 
         def progress(fraction: float, message: str) -> None:
             self.view.facts.setText(f"Writing the report for {code}: {fraction * 100:.0f} % {message}")

@@ -6,20 +6,27 @@ to disk, then renamed over the target. A crash, a full disk or a killed process 
 leaves the old file whole (or no file) and at most a hidden `.NAME.*.part` beside it, never half
 a file under the real name.
 
-The temporary file is created with `os.open(..., 0o666)`, so the kernel applies the process's
-umask as it does for any ordinary new file: no `os.umask()` call (which sets the mask for the
-whole process and races other threads), and not `mkstemp`'s private 0600 that would hide a
-report from the clinic's other users. A file that already exists keeps its permission bits.
+The temporary file is created 0600 (clinic_app.io.private): what the application writes holds
+children's data and is private to the user by default, whatever the umask (no `os.umask()`
+call, which would set the mask for the whole process and race other threads). A file that
+already exists keeps its permission bits, so a report folder the clinic shared on purpose
+stays shared.
+
+An operating-system error while writing (a full disk, a read-only disk, no permission) leaves
+the target as it was and is raised as a ClinicError with a sentence (io.outputs.write_failure).
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import secrets
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any, Literal, overload
+
+from clinic_app.io.private import FILE_MODE
 
 #: Suffix of the temporary files (`.NAME.<random>.part`), for clean-up tools and tests.
 PART_SUFFIX = ".part"
@@ -30,11 +37,11 @@ def _temporary_path(target: Path) -> Path:
 
 
 def _create(target: Path) -> tuple[int, Path]:
-    """An exclusive new temporary file beside `target`: (fd, path), mode 0666 less the umask."""
+    """An exclusive new temporary file beside `target`: (fd, path), mode 0600."""
     for _ in range(100):
         tmp = _temporary_path(target)
         try:
-            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666), tmp
+            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, FILE_MODE), tmp
         except FileExistsError:
             continue
     raise FileExistsError(f"no free temporary name beside {target}")
@@ -74,16 +81,41 @@ def atomic_write(path: str | os.PathLike[str], mode: str = "w", *, encoding: str
 
 @contextlib.contextmanager
 def _atomic_write(target: Path, mode: str, encoding: str | None, newline: str | None) -> Iterator[IO[Any]]:
-    fd, tmp = _create(target)
+    fd, tmp = _create_or_explain(target)
     try:
         with os.fdopen(fd, mode, encoding=encoding, newline=newline) as fh:
             yield fh
             fh.flush()
             os.fsync(fh.fileno())
         _finish(tmp, target)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise _explained(exc, target) from exc
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def _create_or_explain(target: Path) -> tuple[int, Path]:
+    try:
+        return _create(target)
+    except OSError as exc:
+        raise _explained(exc, target) from exc
+
+
+#: Errors that mean "this file cannot be written here"; others pass through unchanged.
+_WRITE_ERRNOS = frozenset(
+    {errno.ENOSPC, errno.EFBIG, errno.EACCES, errno.EPERM, errno.EROFS, errno.ENAMETOOLONG,
+     getattr(errno, "EDQUOT", errno.ENOSPC)})
+
+
+def _explained(exc: OSError, target: Path) -> BaseException:
+    """A sentence for a write failure; an OSError that is not about writing stays as it is."""
+    from clinic_app.io.outputs import write_failure
+
+    if exc.errno not in _WRITE_ERRNOS:
+        return exc
+    return write_failure(exc, target)
 
 
 @contextlib.contextmanager
@@ -94,13 +126,16 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     exception the file is synced and renamed over `path`; otherwise it is removed.
     """
     target = Path(path)
-    fd, tmp = _create(target)
+    fd, tmp = _create_or_explain(target)
     os.close(fd)
     try:
         yield tmp
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
         _finish(tmp, target)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise _explained(exc, target) from exc
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

@@ -17,6 +17,7 @@ from sqlalchemy.engine import make_url
 
 from clinic_app.domain.errors import DatabaseError, InvalidInput
 from clinic_app.io.atomic import atomic_path
+from clinic_app.io.outputs import check_output_path, database_files
 
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
@@ -59,13 +60,17 @@ def backup_database(db: Database, destination: str | os.PathLike[str], *,
                     overwrite: bool = False) -> Path:
     """Copy the open database to `destination` (a new file unless `overwrite`); returns it."""
     source = sqlite_path(db)
-    dest = Path(destination).expanduser().resolve()
-    if dest == source.resolve():
-        raise InvalidInput("The backup must go to another file than the database itself.")
-    if dest.exists() and not overwrite:
-        raise InvalidInput(f"{dest} already exists; choose a new file name or pass --overwrite.")
-    if not dest.parent.is_dir():
-        raise InvalidInput(f"The folder {dest.parent} does not exist.")
+    from sqlalchemy import select
+
+    from clinic_app.persistence import models as m
+
+    with db.session(write=False) as s:
+        recordings = [(path, f"recording {rid}") for rid, path in
+                      s.execute(select(m.RecordingRow.id, m.RecordingRow.file_path))]
+    dest = check_output_path(
+        destination, overwrite=overwrite, what="the backup", example="clinic-backup.sqlite3",
+        protected=[*((p, "the clinic database (or one of its journal files)")
+                     for p in database_files(source)), *recordings])
     try:
         with atomic_path(dest) as partial:
             try:
@@ -77,34 +82,120 @@ def backup_database(db: Database, destination: str | os.PathLike[str], *,
     return dest
 
 
-def restore_database(backup: str | os.PathLike[str], target_url: str) -> Path:
-    """Replace the SQLite database at `target_url` with the contents of `backup`.
+#: Tables every clinic database has had since the first schema; a backup without them is not one.
+CLINIC_TABLES = frozenset({"patients", "height_records", "therapy_sessions", "recordings",
+                           "processing_runs", "skeleton_tracks", "skeleton_chunks"})
 
-    The backup is checked first (readable, a clinic database); the target is overwritten with
-    the online backup API, so connections elsewhere see either the old or the new contents.
+
+def check_backup(backup: str | os.PathLike[str]) -> str:
+    """The schema revision of a valid clinic backup; InvalidInput (nothing changed) otherwise.
+
+    Valid means: a SQLite file that passes `PRAGMA integrity_check`, at one schema revision
+    this clinic_app knows (not a newer one), holding the clinic's tables.
     """
-    from clinic_app.persistence.database import Database, create_db_engine, normalise_url
+    from clinic_app.domain.errors import DatabaseTooNew
+    from clinic_app.persistence import migrate
 
-    source = Path(backup).expanduser().resolve()
+    source = Path(backup).expanduser()
     if not source.is_file():
-        raise InvalidInput(f"The backup {source} does not exist.")
+        raise InvalidInput(f"The backup {source} does not exist (or is not a file). Nothing "
+                           "was changed.")
+    name = source.name
     try:
-        probe = sqlite3.connect(f"file:{source.as_posix()}?mode=ro", uri=True)
+        probe = sqlite3.connect(f"file:{source.resolve().as_posix()}?mode=ro", uri=True)
         try:
-            probe.execute("SELECT version_num FROM alembic_version").fetchall()
+            verdict = probe.execute("PRAGMA integrity_check").fetchone()[0]
+            tables = {r[0] for r in probe.execute(
+                "SELECT name FROM sqlite_master WHERE type = 'table'")}
+            revisions = ([r[0] for r in probe.execute("SELECT version_num FROM alembic_version")]
+                         if "alembic_version" in tables else [])
         finally:
             probe.close()
     except sqlite3.Error as exc:
-        raise InvalidInput(f"{source.name} is not a clinic database backup.") from exc
-    url = normalise_url(target_url)
-    target = sqlite_path(Database(url, create_db_engine(url)))
-    src = sqlite3.connect(f"file:{source.as_posix()}?mode=ro", uri=True)
+        raise InvalidInput(f"{name} is not a clinic database backup (not a readable SQLite "
+                           "file). Nothing was changed.", details=str(exc)) from exc
+    if verdict != "ok":
+        raise InvalidInput(f"{name} is damaged (it fails SQLite's integrity check); it cannot "
+                           "be restored. Nothing was changed.", details=str(verdict))
+    missing = sorted(CLINIC_TABLES - tables)
+    if len(revisions) != 1 or missing:
+        raise InvalidInput(f"{name} is not a clinic database backup (missing: "
+                           f"{', '.join(missing) or 'its schema revision'}). Nothing was "
+                           "changed.")
+    known = migrate.script_directory()
     try:
-        dst = sqlite3.connect(target, timeout=30)
-        try:
-            src.backup(dst, pages=PAGES_PER_STEP)
-        finally:
-            dst.close()
+        found = known.get_revision(revisions[0])
+    except Exception:  # noqa: BLE001 - alembic raises several kinds for an unknown id
+        found = None
+    if found is None:
+        raise DatabaseTooNew(
+            f"{name} was written by a newer version of clinic_app (schema {revisions[0]}); "
+            "install that version or newer to restore it. Nothing was changed.")
+    return revisions[0]
+
+
+def safety_copy_path(target: Path, why: str) -> Path:
+    """A new file name beside the database for the copy kept before it is replaced."""
+    import datetime as dt
+
+    stamp = dt.datetime.now().strftime("%Y%m%dT%H%M%S")
+    candidate = target.with_name(f"{target.stem}.before-{why}-{stamp}.sqlite3")
+    n = 1
+    while candidate.exists():
+        n += 1
+        candidate = target.with_name(f"{target.stem}.before-{why}-{stamp}-{n}.sqlite3")
+    return candidate
+
+
+def keep_safety_copy(target: Path, why: str) -> Path | None:
+    """Back up the database at `target` beside it before it is replaced; None if it is empty."""
+    if not target.is_file() or target.stat().st_size == 0:
+        return None
+    dest = safety_copy_path(target, why)
+    try:
+        with atomic_path(dest) as partial:
+            try:
+                _copy(target, partial)
+            finally:
+                partial.with_name(partial.name + "-journal").unlink(missing_ok=True)
+    except sqlite3.Error as exc:
+        raise DatabaseError(f"The database could not be copied to {dest} before it is "
+                            f"replaced; nothing was changed: {exc}.", details=repr(exc)) from exc
+    return dest
+
+
+def restore_database(backup: str | os.PathLike[str], target_url: str) -> tuple[Path, Path | None]:
+    """Replace the SQLite database at `target_url` with `backup`: (target, safety copy).
+
+    The backup is checked whole first (check_backup); then the current database is copied
+    beside itself (`NAME.before-restore-<time>.sqlite3`, itself a valid backup: restoring it
+    undoes the restore); only then is the target overwritten, with the online backup API, so
+    connections elsewhere see either the old or the new contents.
+    """
+    from clinic_app.persistence.database import Database, create_db_engine, normalise_url
+
+    check_backup(backup)
+    source = Path(backup).expanduser().resolve()
+    url = normalise_url(target_url)
+    engine = create_db_engine(url)
+    try:
+        target = sqlite_path(Database(url, engine))
     finally:
-        src.close()
-    return target
+        engine.dispose()
+    if target.exists() and source.samefile(target):
+        raise InvalidInput("That backup is the clinic database itself; nothing was changed.")
+    safety = keep_safety_copy(target, "restore")
+    try:
+        src = sqlite3.connect(f"file:{source.as_posix()}?mode=ro", uri=True)
+        try:
+            dst = sqlite3.connect(target, timeout=30)
+            try:
+                src.backup(dst, pages=PAGES_PER_STEP)
+            finally:
+                dst.close()
+        finally:
+            src.close()
+    except sqlite3.Error as exc:
+        where = f" The previous contents are in {safety}." if safety else ""
+        raise DatabaseError(f"The restore failed: {exc}.{where}", details=repr(exc)) from exc
+    return target, safety

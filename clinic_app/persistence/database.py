@@ -120,24 +120,42 @@ class Database:
         return f"Database({self.display_url!r})"
 
 
+def _prepare_sqlite_file(file: Path) -> None:
+    """The database's folder (0700 when we create it) and file (0600 when new); or a sentence.
+
+    SQLite creates the -wal and -shm files with the database file's permission bits, so they
+    are private too (io.private).
+    """
+    from clinic_app.io.private import private_file, private_folder
+
+    if file.is_dir():
+        raise NotADatabase(f"{file} is a folder; the clinic database is a file. Give a file "
+                           "name such as clinic.sqlite3.")
+    try:
+        private_folder(file.parent)
+        if not file.exists():
+            private_file(file)
+    except OSError as exc:
+        raise DatabaseError(
+            f"The database {file} cannot be created there: {exc.strerror}. Choose a folder "
+            "you may write to."
+        ) from exc
+
+
 def create_db_engine(url: str, **kwargs: Any) -> Engine:
     """An engine for `url` with the clinic's settings (SQLite pragmas; pre-ping elsewhere)."""
     try:
         parsed = make_url(url)
     except ArgumentError as exc:
-        raise DatabaseError(
+        raise NotADatabase(
             f"The database address {url!r} is not a valid SQLAlchemy URL or file path.",
             details=str(exc),
         ) from exc
+    # SQL parameters (notes, codes) never appear in an error message, a traceback or a log
+    kwargs.setdefault("hide_parameters", True)
     if parsed.get_backend_name() == "sqlite":
         if parsed.database and parsed.database != ":memory:":
-            folder = Path(parsed.database).parent
-            try:
-                folder.mkdir(parents=True, exist_ok=True)
-            except OSError as exc:
-                raise DatabaseError(
-                    f"The database folder {folder} cannot be created: {exc.strerror}."
-                ) from exc
+            _prepare_sqlite_file(Path(parsed.database))
         kwargs.setdefault("connect_args", {})
         kwargs["connect_args"].setdefault("timeout", BUSY_TIMEOUT_S)
         engine = create_engine(parsed, **kwargs)
@@ -146,11 +164,33 @@ def create_db_engine(url: str, **kwargs: Any) -> Engine:
     try:
         return create_engine(parsed, pool_pre_ping=True, **kwargs)
     except (ImportError, SQLAlchemyError) as exc:
-        raise DatabaseError(
+        raise NotADatabase(
             f"The database driver for {parsed.get_backend_name()} is not installed or the URL "
             "is wrong; for PostgreSQL use postgresql+psycopg://user:password@host/dbname.",
             details=str(exc),
         ) from exc
+
+
+def _backup_before_upgrade(db: Database) -> None:
+    """A copy of a SQLite database beside it before its schema is upgraded (none if current).
+
+    The upgrade runs in one transaction and is undone on failure, but a copy taken first is
+    what lets a clinic go back to the previous clinic_app with its data as it was.
+    """
+    from clinic_app.persistence import migrate
+
+    if not db.is_sqlite or db.engine.url.database in (None, "", ":memory:"):
+        return
+    current = migrate.current_revisions(db)
+    if not current or list(current) == [migrate.head_revision()]:
+        return
+    migrate.check_not_newer(db)
+    from clinic_app.persistence.backup import keep_safety_copy
+
+    copy = keep_safety_copy(Path(str(db.engine.url.database)).resolve(), f"upgrade-{current[0]}")
+    if copy is not None:
+        log.warning("database schema %s is upgraded; the previous file is kept in %s",
+                    current[0], copy)
 
 
 def open_database(
@@ -168,6 +208,7 @@ def open_database(
     db = Database(resolved, engine)
     try:
         if upgrade:
+            _backup_before_upgrade(db)
             migrate.upgrade(db)
         else:
             migrate.check_not_newer(db)

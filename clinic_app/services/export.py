@@ -12,12 +12,11 @@ from __future__ import annotations
 
 import csv
 import os
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from clinic_app.domain.errors import InvalidInput, NotFound
+from clinic_app.domain.errors import NotFound
 from clinic_app.io.atomic import atomic_write
 
 if TYPE_CHECKING:
@@ -28,16 +27,18 @@ HEADER = ("frame", "time_s", "track", "role", "joint", "x", "y", "z", "u_px", "v
 
 
 def export_run_csv(db: Database, run_id: int, path: str | os.PathLike[str], *,
-                   filtered: bool = False) -> int:
-    """Write run `run_id`'s skeletons to `path` (CSV); returns the number of data rows."""
+                   filtered: bool = False, overwrite: bool = False) -> int:
+    """Write run `run_id`'s skeletons to `path` (CSV); returns the number of data rows.
+
+    The path is checked first (services.outputs): never the database or a recording, an
+    existing file only with `overwrite`.
+    """
     from clinic_app.geometry.conventions import get_convention
     from clinic_app.persistence.repositories import SkeletonRepository
+    from clinic_app.services.outputs import checked_output
 
-    target = Path(path).expanduser()
-    if target.is_dir():
-        raise InvalidInput(f"{target} is a folder; give a file name such as skeletons.csv.")
-    if not target.parent.is_dir():
-        raise InvalidInput(f"The folder {target.parent} does not exist.")
+    target = checked_output(db, path, overwrite=overwrite, what="the export",
+                            example="skeletons.csv")
     series = SkeletonRepository(db).load_run_series(run_id, filtered=filtered)
     if not series:
         what = "filtered skeletons" if filtered else "skeletons"

@@ -194,10 +194,15 @@ def fit_focal_model_from_samples(
 
 
 def _model_id(model_id: int | str) -> int:
+    from clinic_app.domain.ids import MAX_ID
+
     try:
-        return int(str(model_id).strip())
+        value = int(str(model_id).strip())
     except ValueError:
         raise InvalidInput(f"A focal model id is a number (see `clinic-app focal list`), not {model_id!r}.") from None
+    if not 1 <= value <= MAX_ID:
+        raise NotFound(f"There is no focal model {value}; see `clinic-app focal list`.")
+    return value
 
 
 def get_focal_model(db: Database, model_id: int | str) -> FocalModel:

@@ -270,11 +270,16 @@ def column_unit(column: str) -> str:
         return ""
 
 
-def write_csv(results: Sequence[RecordingMeasures], path: str | os.PathLike[str]) -> Path:
-    """The flat rows as CSV (UTF-8, header with units), written whole or not at all."""
-    target = Path(path).expanduser()
-    if not target.parent.is_dir():
-        raise InvalidInput(f"The folder {target.parent} does not exist; choose another CSV path.")
+def write_csv(results: Sequence[RecordingMeasures], path: str | os.PathLike[str], *,
+              db: Database, overwrite: bool = False) -> Path:
+    """The flat rows as CSV (UTF-8, header with units), written whole or not at all.
+
+    `db` is the database the results came from: the CSV never goes over it or a recording.
+    """
+    from clinic_app.services.outputs import checked_output
+
+    target = checked_output(db, path, overwrite=overwrite, what="the CSV of measures",
+                            example="measures.csv")
     rows = flat_rows(results)
     columns = [*ID_COLUMNS, *measure_columns()]
     header = [f"{c} [{column_unit(c)}]" if column_unit(c) else c for c in columns]

@@ -167,19 +167,21 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
 def export_report(db: Database, child_code: str, out_path: str | os.PathLike[str], *,
                   date_from: dt.date | None = None, date_to: dt.date | None = None,
                   lang: str = "en", paper: str = "a4", notes: str = "",
-                  task: TaskContext | None = None) -> Path:
+                  task: TaskContext | None = None, overwrite: bool = False) -> Path:
     """Write the child's progress report to out_path (whole, or not at all).
 
     task: progress (measures per recording, then the PDF) and cancellation between recordings;
-    a cancelled report writes nothing.
+    a cancelled report writes nothing. The path is checked before the measures (say it at
+    once, not after a minute's work): never the database or a recording, an existing file
+    only with `overwrite`.
     """
     from clinic_app.reports.pdf import write_report_pdf
+    from clinic_app.services.outputs import checked_output
 
     if len(notes) > 10_000:
         raise InvalidInput("The notes are longer than 10,000 characters; shorten them.")
-    folder = Path(out_path).expanduser().parent
-    if not folder.is_dir():  # before the measures: say it at once, not after a minute's work
-        raise ReportError(f"The folder {folder} does not exist; choose where to save the report.")
+    out_path = checked_output(db, out_path, overwrite=overwrite, what="the report",
+                              example="report.pdf")
     data = build_report_data(db, child_code, date_from=date_from, date_to=date_to, lang=lang,
                              paper=paper, notes=notes, task=task)
     if task is not None:

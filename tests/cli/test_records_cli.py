@@ -76,7 +76,7 @@ def test_register_measure_session_import(cli):
         (["sessions", "add", "T01"], "not a child"),
         (["recordings", "import", "1", "/nonexistent/video.mp4"], "does not exist"),
         (["recordings", "import", "99", "/nonexistent/video.mp4"], "no therapy session 99"),
-        (["db", "restore", "x.sqlite3"], "--yes"),
+        (["db", "restore", "x.sqlite3"], "does not exist"),  # the backup is checked first
     ],
 )
 def test_bad_input_exits_2_with_one_sentence(cli, argv, message):
@@ -100,11 +100,13 @@ def test_duplicate_recording_exits_2(cli, tmp_path):
     assert len(run_json(cli, "recordings", "list")) == 1
 
 
-def test_unreachable_database_exits_1(tmp_path, capsys):
+def test_a_folder_or_an_unknown_scheme_as_the_database_exits_2(tmp_path, capsys):
     folder = tmp_path / "a_folder.sqlite3"
     folder.mkdir()
-    assert main(["--db", str(folder), "patients", "list"]) == 1
-    assert "cannot be opened" in capsys.readouterr().err
+    assert main(["--db", str(folder), "patients", "list"]) == 2
+    assert "is a folder" in capsys.readouterr().err
+    assert main(["--db", "nosuch://x", "patients", "list"]) == 2
+    assert "URL is wrong" in capsys.readouterr().err
 
 
 def test_upgrade_backup_and_restore(cli, tmp_path):

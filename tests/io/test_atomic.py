@@ -68,16 +68,14 @@ def test_an_exception_inside_the_block_keeps_the_old_file_and_leaves_no_part(tmp
 
 
 @pytest.mark.skipif(os.name != "posix", reason="POSIX permission bits")
-def test_new_files_get_the_umask_mode_and_existing_files_keep_theirs(tmp_path):
-    mask = os.umask(0o022)  # the test's own process, before any thread starts
-    os.umask(mask)
+def test_new_files_are_private_and_existing_files_keep_their_mode(tmp_path):
     new = write_text(tmp_path / "report.csv", "a,b\n")
-    assert stat.S_IMODE(new.stat().st_mode) == 0o666 & ~mask  # an ordinary file, not 0600
-    private = tmp_path / "settings.json"
-    private.write_text("{}")
-    private.chmod(0o600)
-    write_text(private, '{"lang": "pt"}')
-    assert stat.S_IMODE(private.stat().st_mode) == 0o600 and "pt" in private.read_text()
+    assert stat.S_IMODE(new.stat().st_mode) == 0o600  # children's data: this user only
+    shared = tmp_path / "settings.json"
+    shared.write_text("{}")
+    shared.chmod(0o640)  # a file the clinic shared on purpose stays shared
+    write_text(shared, '{"lang": "pt"}')
+    assert stat.S_IMODE(shared.stat().st_mode) == 0o640 and "pt" in shared.read_text()
 
 
 def test_the_umask_is_never_changed_while_threads_write(tmp_path):

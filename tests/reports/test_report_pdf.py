@@ -75,11 +75,7 @@ def test_report_holds_the_code_and_the_numbers_in_the_database(history, tmp_path
     assert {"DejaVuSans", "DejaVuSans-Bold"} <= {n.split("+")[-1] for n in _embedded_fonts(pages)}
     _render_every_page(out, tmp_path, len(pages))
     assert not list(tmp_path.glob("*.part"))
-    import os
-
-    mask = os.umask(0)
-    os.umask(mask)
-    assert out.stat().st_mode & 0o777 == 0o666 & ~mask  # an ordinary file, readable as usual
+    assert out.stat().st_mode & 0o777 == 0o600  # children's data: private to the user
 
 
 def test_portuguese_letter_report(history, tmp_path: Path) -> None:
@@ -126,7 +122,7 @@ def test_empty_history_gives_a_sentence_and_no_pdf(database, tmp_path: Path) -> 
     records.import_recording(database, session.id, shared_file("pose2sim/single_cam01.mp4"))
     out.write_bytes(b"%PDF-1.4 an older report")
     with pytest.raises(ReportError):
-        export_report(database, CHILD, out)
+        export_report(database, CHILD, out, overwrite=True)
     assert out.read_bytes() == b"%PDF-1.4 an older report"
     assert sorted(p.name for p in out.parent.iterdir()) == ["report.pdf"]
 
