@@ -7,7 +7,7 @@ import importlib
 
 #: name -> module under clinic_app.benchmarks
 BENCHMARKS = ("storage", "placement", "pose", "children", "metrics", "report", "gui",
-              "calibration")
+              "calibration", "robustness")
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -58,13 +58,23 @@ def _rodrigues(vector: np.ndarray) -> np.ndarray:
     return np.eye(3) + math.sin(theta) * kx + (1 - math.cos(theta)) * (kx @ kx)
 
 
+#: A calibration.toml is a few kilobytes; anything far larger was chosen by mistake.
+MAX_CALIBRATION_BYTES = 4 * 1024 * 1024
+
+
 def read_pose2sim_calibration(path: str | os.PathLike[str]) -> dict[str, CalibratedCamera]:
     """Cameras by name (e.g. "cam_01"), or InvalidInput naming what is wrong."""
     p = Path(path)
     try:
+        if p.is_file() and p.stat().st_size > MAX_CALIBRATION_BYTES:
+            raise InvalidInput(f"{p.name} is far too large for a Pose2Sim calibration.toml "
+                               "(a video?); choose the calibration file.")
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except OSError as exc:
         raise InvalidInput(f"The calibration file {p} cannot be read: {exc.strerror}.") from exc
+    except UnicodeDecodeError:
+        raise InvalidInput(f"{p.name} is not a text file (a video or a picture?); choose the "
+                           "Pose2Sim calibration.toml.") from None
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInput(f"{p.name} is not a valid TOML calibration file: {exc}.") from exc
     cameras: dict[str, CalibratedCamera] = {}
@@ -77,7 +87,7 @@ def read_pose2sim_calibration(path: str | os.PathLike[str]) -> dict[str, Calibra
             dist = tuple(float(v) for v in table.get("distortions", ()))
             rvec = np.asarray(table["rotation"], dtype=np.float64).reshape(3)
             tvec = np.asarray(table["translation"], dtype=np.float64).reshape(3)
-        except (KeyError, ValueError, TypeError) as exc:
+        except (KeyError, ValueError, TypeError, OverflowError) as exc:
             raise InvalidInput(
                 f"{p.name}: camera [{key}] lacks a usable size, matrix, rotation or translation."
             ) from exc

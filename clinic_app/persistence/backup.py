@@ -56,21 +56,31 @@ def _copy(source: Path, destination: Path) -> None:
         src.close()
 
 
-def backup_database(db: Database, destination: str | os.PathLike[str], *,
-                    overwrite: bool = False) -> Path:
-    """Copy the open database to `destination` (a new file unless `overwrite`); returns it."""
-    source = sqlite_path(db)
+def clinic_files(db: Database) -> list[tuple[str, str]]:
+    """(path, words) of the files no output may replace: the SQLite database with its journal
+    files (when the database is a file) and every recording the database has imported."""
     from sqlalchemy import select
 
     from clinic_app.persistence import models as m
 
+    out: list[tuple[str, str]] = []
+    url = make_url(db.url)
+    if url.get_backend_name() == "sqlite" and url.database and url.database != ":memory:":
+        out += [(str(p), "the clinic database (or one of its journal files)")
+                for p in database_files(url.database)]
     with db.session(write=False) as s:
-        recordings = [(path, f"recording {rid}") for rid, path in
-                      s.execute(select(m.RecordingRow.id, m.RecordingRow.file_path))]
-    dest = check_output_path(
-        destination, overwrite=overwrite, what="the backup", example="clinic-backup.sqlite3",
-        protected=[*((p, "the clinic database (or one of its journal files)")
-                     for p in database_files(source)), *recordings])
+        for rid, sid, path in s.execute(select(m.RecordingRow.id, m.RecordingRow.session_id,
+                                               m.RecordingRow.file_path)):
+            out.append((path, f"recording {rid} of session {sid}"))
+    return out
+
+
+def backup_database(db: Database, destination: str | os.PathLike[str], *,
+                    overwrite: bool = False) -> Path:
+    """Copy the open database to `destination` (a new file unless `overwrite`); returns it."""
+    source = sqlite_path(db)
+    dest = check_output_path(destination, overwrite=overwrite, what="the backup",
+                             example="clinic-backup.sqlite3", protected=clinic_files(db))
     try:
         with atomic_path(dest) as partial:
             try:

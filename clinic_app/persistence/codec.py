@@ -97,17 +97,49 @@ def payload_size(n: int, j: int) -> int:
     return 4 * n + 4 * n * j * 3 + 4 * n * j * 2 + 4 * n * j + 4 * n * 4 + (n + 7) // 8
 
 
+#: Bounds of a stored chunk's shape: a crafted row cannot ask for gigabytes (a chunk is at
+#: most a few thousand frames; the largest skeleton convention has 33 joints).
+MAX_CHUNK_FRAMES = 1_000_000
+MAX_JOINTS = 256
+
+
+def _inflate(payload: bytes, expected: int) -> bytes:
+    """zlib payload inflated to at most `expected` bytes: a zlib bomb stops there."""
+    try:
+        inflater = zlib.decompressobj()
+        out = inflater.decompress(payload, expected)
+        if inflater.unconsumed_tail or not inflater.eof:
+            raise ValueError(f"skeleton chunk inflates beyond the {expected} bytes of its shape")
+    except zlib.error as exc:
+        raise ValueError(f"skeleton chunk is not valid zlib data: {exc}") from None
+    return out
+
+
 def decode(payload: bytes, codec: str, n: int, j: int) -> ChunkArrays:
-    """The arrays of a payload of n frames of j joints (read-only views where possible)."""
+    """The arrays of a payload of n frames of j joints (read-only views where possible).
+
+    Everything is checked before any array is built (ValueError naming what is wrong): the
+    codec, the shape within bounds, and the decompressed size, which may never exceed what
+    the shape needs (a 2 MB zlib bomb cannot grow into gigabytes).
+    """
+    if codec not in CODECS:
+        raise ValueError(f"unknown skeleton codec {codec!r}")
+    if not (isinstance(n, int) and isinstance(j, int) and 0 <= n <= MAX_CHUNK_FRAMES
+            and 1 <= j <= MAX_JOINTS):
+        raise ValueError(f"skeleton chunk shape {n!r} frames x {j!r} joints is out of bounds")
+    if not isinstance(payload, (bytes, bytearray, memoryview)):
+        raise ValueError("skeleton chunk payload is not bytes")
+    expected = payload_size(n, j)
     if codec == CODEC_ZLIB:
-        shuffled = zlib.decompress(payload)
+        shuffled = _inflate(bytes(payload), expected)
+        if len(shuffled) != expected:
+            raise ValueError(f"skeleton chunk holds {len(shuffled)} bytes, expected {expected} "
+                             f"for {n} frames x {j} joints")
         n_words = (len(shuffled) - (n + 7) // 8) // 4
         planes = np.frombuffer(shuffled, dtype=np.uint8, count=n_words * 4).reshape(4, n_words)
         raw = np.ascontiguousarray(planes.T).tobytes() + shuffled[n_words * 4:]
-    elif codec == CODEC_RAW:
-        raw = bytes(payload)
     else:
-        raise ValueError(f"unknown skeleton codec {codec!r}")
+        raw = bytes(payload)
     if len(raw) != payload_size(n, j):
         raise ValueError(
             f"skeleton chunk holds {len(raw)} bytes, expected {payload_size(n, j)} for "

@@ -233,14 +233,23 @@ class SkeletonRepository:
             .where(m.SkeletonChunkRow.track_pk == row.id, m.SkeletonChunkRow.filtered == filtered)
             .order_by(m.SkeletonChunkRow.frame_start)
         ).all()
-        arrays = codec.concatenate(
-            [codec.decode(p, c, n, j) for p, c, n, j, _ in chunks], int(row.joint_count)
-        )
-        scale = np.concatenate(
-            [np.full(n, 1.0 if k is None else k, np.float32) for _, _, n, _, k in chunks]
-            or [np.zeros(0, np.float32)]
-        )
-        info = convert.track(row)
+        try:
+            if any(j != row.joint_count for _, _, _, j, _ in chunks):
+                raise ValueError(f"a chunk's joint count differs from the track's "
+                                 f"{row.joint_count}")
+            arrays = codec.concatenate(
+                [codec.decode(p, c, n, j) for p, c, n, j, _ in chunks], int(row.joint_count)
+            )
+            scale = np.concatenate(
+                [np.full(n, 1.0 if k is None else k, np.float32) for _, _, n, _, k in chunks]
+                or [np.zeros(0, np.float32)]
+            )
+            info = convert.track(row)
+        except (ValueError, TypeError, OverflowError) as exc:
+            raise DatabaseError(
+                f"The stored skeletons of run {row.run_id}, person {row.track_id} are damaged "
+                "and cannot be read; process the recording again to replace them (the video "
+                "itself is untouched).", details=str(exc)) from None
         return SkeletonSeries(
             run_id=row.run_id,
             track_id=row.track_id,

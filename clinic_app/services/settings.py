@@ -136,10 +136,39 @@ def _triple(values: Any) -> tuple[int, int, int]:
     return a, b, c
 
 
+#: The plain fields of AppSettings and the JSON type each must have in the file.
+_PLAIN_TYPES: dict[str, type] = {"database_url": str, "model_dir": str, "camera_name": str,
+                                 "recent_import_dir": str, "processing_runner": str,
+                                 "max_long_side_px": int}
+
+
+def _check_types(kwargs: dict[str, Any]) -> None:
+    """InvalidInput naming the first value of the wrong JSON type (a hand-edited file)."""
+    for key, kind in _PLAIN_TYPES.items():
+        if key not in kwargs:
+            continue
+        value = kwargs[key]
+        if not isinstance(value, kind) or isinstance(value, bool):
+            words = "a whole number" if kind is int else "text in quotes"
+            raise InvalidInput(
+                f"The settings file says {key} is {json.dumps(value)[:40]}, which is not "
+                f"{words}; correct it in Settings (or in {settings_path()}), or delete the "
+                "file to start from the defaults.")
+    suit = kwargs.get("suit")
+    if suit is not None and not isinstance(suit, dict):
+        raise InvalidInput("The suit colour in the settings file is not a pair of HSV bounds; "
+                           "pick the suit colour again in Settings.")
+
+
 def from_dict(data: dict[str, Any]) -> AppSettings:
+    version = data.get("schema_version", 1)
+    if not isinstance(version, int) or isinstance(version, bool):
+        raise InvalidInput(f"The settings file's schema_version {json.dumps(version)[:40]} is "
+                           "not a whole number; delete the file to start from the defaults.")
     data = upgrade(dict(data))
     known = {f.name for f in dataclasses.fields(AppSettings)}
     kwargs = {k: v for k, v in data.items() if k in known}
+    _check_types(kwargs)
     suit = kwargs.pop("suit", None)
     if isinstance(suit, dict):
         kwargs["suit"] = SuitColour(
@@ -149,7 +178,7 @@ def from_dict(data: dict[str, Any]) -> AppSettings:
     if "default_placement" in kwargs:
         try:
             kwargs["default_placement"] = PlacementMethod(kwargs["default_placement"])
-        except ValueError:
+        except (ValueError, TypeError):
             log.warning("unknown placement %r in settings; using the default", kwargs["default_placement"])
             del kwargs["default_placement"]
     kwargs["schema_version"] = SCHEMA_VERSION

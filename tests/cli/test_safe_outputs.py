@@ -190,3 +190,19 @@ def test_output_piped_to_a_closed_reader_ends_quietly(tmp_path):
     err = proc.stderr.read().decode()
     assert proc.wait(timeout=120) == 0, err
     assert "Traceback" not in err and "BrokenPipe" not in err, err
+
+
+@pytest.mark.parametrize("damage", ["bomb", "codec", "random", "shape"])
+def test_a_crafted_chunk_is_a_sentence_not_a_crash(clinic, tmp_path, damage):
+    import zlib
+
+    values = {"bomb": ("payload", zlib.compress(b"\0" * (64 * 1024 * 1024), 9)),
+              "codec": ("codec", "pickle"),
+              "random": ("payload", os.urandom(4096)),
+              "shape": ("n_frames", 2**40)}[damage]
+    with sqlite3.connect(clinic.db_file) as conn:
+        conn.execute(f"UPDATE skeleton_chunks SET {values[0]} = ?", (values[1],))
+    target = tmp_path / "skeletons.csv"
+    code, _, err = clinic("export", str(clinic.run_id), "-o", str(target))
+    assert code == 1 and "damaged" in err and "Traceback" not in err, err
+    assert not target.exists() and not list(tmp_path.glob(".*.part"))

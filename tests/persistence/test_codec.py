@@ -79,3 +79,28 @@ def test_round_trip_any_bit_pattern(n, j, seed, name):
     b = codec.decode(codec.encode(a, name), name, n, j)
     for field in ("frames", "joints_3d", "keypoints_2d", "confidences", "boxes", "valid"):
         assert getattr(a, field).tobytes() == getattr(b, field).tobytes(), field
+
+
+def test_crafted_payloads_are_refused_before_decoding():
+    """Codec, shape and decompressed size are checked first; a zlib bomb stops at its shape."""
+    import resource
+    import zlib
+
+    bomb = zlib.compress(b"\0" * (200 * 1024 * 1024), 9)  # 200 MB of zeros in ~200 KB
+    assert len(bomb) < 1024 * 1024
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    with pytest.raises(ValueError, match="beyond"):
+        codec.decode(bomb, codec.CODEC_ZLIB, 10, 33)
+    grown_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
+    assert grown_kb < 50 * 1024  # not the 200 MB the bomb holds
+    rng = np.random.default_rng(3)
+    with pytest.raises(ValueError, match="not valid zlib"):
+        codec.decode(rng.bytes(5000), codec.CODEC_ZLIB, 4, 33)
+    with pytest.raises(ValueError, match="unknown skeleton codec"):
+        codec.decode(b"", "pickle", 4, 33)
+    with pytest.raises(ValueError, match="out of bounds"):
+        codec.decode(b"", codec.CODEC_RAW, 2**40, 33)
+    with pytest.raises(ValueError, match="out of bounds"):
+        codec.decode(b"", codec.CODEC_RAW, 4, 0)
+    with pytest.raises(ValueError, match="expected"):
+        codec.decode(rng.bytes(100), codec.CODEC_RAW, 4, 33)
