@@ -47,6 +47,7 @@ TEMPLATES: tuple[tuple[str, ...], ...] = (
     ("recordings", "import", "{ID}", "{PATH}"),
     ("recordings", "show", "{ID}"),
     ("recordings", "list", "--session", "{ID}"),
+    ("recordings", "set-camera", "{ID}", "{TEXT}"),
     ("cameras", "add", "{TEXT}", "--size", "{TEXT}", "--fx", "{NUM}", "--fy", "{NUM}",
      "--cx", "{NUM}", "--cy", "{NUM}"),
     ("cameras", "add", "{TEXT}", "--from-pose2sim", "{PATH}"),

@@ -31,7 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "set-camera",
         help="attach or replace the camera that filmed a recording; its finished run is placed "
         "again from the stored keypoints (no model run)")
-    cam.add_argument("recording_id", type=int)
+    cam.add_argument("recording_id", type=record_id)
     cam.add_argument("camera", help="a known camera's name (see `clinic-app cameras list`)")
     cam.add_argument("--no-replace", action="store_true",
                      help="attach only; do not place the finished run again")
