@@ -24,13 +24,15 @@ from clinic_app.io.atomic import atomic_write
 
 log = logging.getLogger(__name__)
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 SETTINGS_FILE = "settings.json"
 
 #: The therapist's blue suit in OpenCV HSV (H 0..180): a saturated blue. The authors'
 #: published range, [90, 140, 0] to [150, 255, 174], starts at hue 90 and takes in teal shirts.
 DEFAULT_SUIT_HSV_LOW = (100, 140, 30)
 DEFAULT_SUIT_HSV_HIGH = (130, 255, 200)
+#: The default of settings before version 3 (the authors' range).
+_OLD_DEFAULT_SUIT = ([90, 140, 0], [150, 255, 174])
 
 
 @dataclass(frozen=True)
@@ -110,7 +112,21 @@ def _v1_to_v2(data: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-_UPGRADES: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {1: _v1_to_v2}
+def _v2_to_v3(data: dict[str, Any]) -> dict[str, Any]:
+    """Version 3's default suit is a saturated blue (hue 100-130): a file that still holds the
+    old default (the authors' range, which takes in teal shirts) gets the new one; a colour
+    the clinic picked itself is kept."""
+    out = dict(data)
+    suit = out.get("suit")
+    if isinstance(suit, dict) and (list(suit.get("hsv_low", [])),
+                                   list(suit.get("hsv_high", []))) == _OLD_DEFAULT_SUIT:
+        out["suit"] = {"hsv_low": list(DEFAULT_SUIT_HSV_LOW),
+                       "hsv_high": list(DEFAULT_SUIT_HSV_HIGH)}
+    out["schema_version"] = 3
+    return out
+
+
+_UPGRADES: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {1: _v1_to_v2, 2: _v2_to_v3}
 
 
 def upgrade(data: dict[str, Any]) -> dict[str, Any]:

@@ -33,6 +33,19 @@ def test_settings_v1_file_is_upgraded(_private_app_home):
     assert s.default_placement is PlacementMethod.METRIC_HEIGHT
 
 
+def test_settings_v2_file_with_the_old_default_suit_gets_the_new_one(_private_app_home):
+    """The authors' range (hue 90-150) took in teal shirts; a clinic that never picked its
+    own suit colour gets the new default, one that picked its own keeps it."""
+    old = {"schema_version": 2, "suit": {"hsv_low": [90, 140, 0], "hsv_high": [150, 255, 174]}}
+    (_private_app_home / "settings.json").write_text(json.dumps(old))
+    s = st.load_settings()
+    assert (s.suit.hsv_low, s.suit.hsv_high) == (st.DEFAULT_SUIT_HSV_LOW, st.DEFAULT_SUIT_HSV_HIGH)
+    own = {"schema_version": 2, "suit": {"hsv_low": [0, 120, 40], "hsv_high": [8, 255, 220]}}
+    (_private_app_home / "settings.json").write_text(json.dumps(own))
+    s = st.load_settings()
+    assert (s.suit.hsv_low, s.suit.hsv_high) == ((0, 120, 40), (8, 255, 220))
+
+
 def test_settings_newer_or_broken_file(_private_app_home):
     f = _private_app_home / "settings.json"
     f.write_text(json.dumps({"schema_version": 99}))
