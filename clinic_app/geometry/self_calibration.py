@@ -21,9 +21,10 @@ people converge on the vertical vanishing point at (f / tan theta) below the cen
 horizon sits f tan theta above it; their product is f^2 (Lv et al. 2006, eq. 4). A nearly level
 camera therefore determines f poorly, and the fit says so: a weak prior on f (the default
 camera's field of view, with its range) keeps a degenerate fit sane, and a block bootstrap over
-the frames gives each parameter's standard deviation. Where that spread of ln f is not smaller
-than the prior's, the people did not decide f: the prior's f is kept, only the height and tilt
-are fitted, and `focal_from_prior` says so.
+the frames gives each parameter's standard deviation. The spread of ln f is measured with a
+prior ten times wider (what the people alone say); where it is not smaller than the prior's,
+the people did not decide f: the prior's f is kept, only the height and tilt are fitted, and
+`focal_from_prior` says so. Otherwise the people's and the prior's spreads are combined.
 """
 
 from __future__ import annotations
@@ -208,8 +209,8 @@ class CameraPose:
     residual_rms: float  # head-point residual, fraction of the person's image height
     prior_focal_px: float
     prior_sd_log: float
-    #: True when the people did not narrow the prior on f (bootstrap spread of ln f at least
-    #: the prior's): f is then the prior's, and only the height and tilt were fitted.
+    #: True when the people did not narrow the prior on f (the people-only bootstrap spread of
+    #: ln f at least the prior's): f is then the prior's; only the height and tilt were fitted.
     focal_from_prior: bool = False
 
     @property
@@ -295,16 +296,24 @@ def fit_camera_from_people(obs: StandingObservations, image_size: tuple[int, int
     prior = (math.log(prior_focal_px), float(prior_sd_log))
     starts = [np.array([math.log(prior_focal_px * k), math.radians(p), 0.0, hc])
               for k in (0.7, 1.0, 1.4) for p in (0.0, 15.0, 35.0) for hc in (1.0, 2.0)]
-    x, _ = _solve(obs, centre, prior, starts)
-    sd = _bootstrap(obs, centre, prior, x, bootstrap, seed)
-    fixed = bool(np.isfinite(sd[0]) and sd[0] >= prior_sd_log)
+    # What the people alone say about f: a fit and a bootstrap under a prior ten times wider
+    # (a bootstrap under the real prior would only echo the prior where the data are silent).
+    weak = (prior[0], 10.0 * prior[1])
+    x_data, _ = _solve(obs, centre, weak, starts)
+    sd_data = _bootstrap(obs, centre, weak, x_data, bootstrap, seed)
+    fixed = bool(np.isfinite(sd_data[0]) and sd_data[0] >= prior_sd_log)
     if fixed:
         # The people did not narrow the prior (a nearly level camera, people at one place):
         # keep the prior's focal length and fit only the camera's height and tilt with it.
         prior = (math.log(prior_focal_px), 1e-4)
-        x, _ = _solve(obs, centre, prior, [np.concatenate([[prior[0]], x[1:]])])
+        x, _ = _solve(obs, centre, prior, [np.concatenate([[prior[0]], x_data[1:]])] + starts)
         sd = _bootstrap(obs, centre, prior, x, bootstrap, seed)
         sd[0] = prior_sd_log
+    else:
+        x, _ = _solve(obs, centre, prior, [x_data])
+        sd = _bootstrap(obs, centre, prior, x, bootstrap, seed)
+        if np.isfinite(sd_data[0]) and sd_data[0] > 0:  # the people's and the prior's, combined
+            sd[0] = (sd_data[0] ** -2 + prior_sd_log ** -2) ** -0.5
     pred = predict_head_px(x, obs, centre)
     size = np.linalg.norm(obs.foot_px - obs.head_px, axis=-1)
     rel = np.linalg.norm(pred - obs.head_px, axis=-1) / size

@@ -139,9 +139,16 @@ def choose_camera_model(db: Database, camera: Camera | None, width: int, height:
             info = camera.calibration or {}
             rel = float(info.get("focal_sd_px", math.nan)) / max(float(info.get("focal_px", 1.0)), 1.0)
             rel = rel if math.isfinite(rel) else 0.15
-            sentence = (f"Camera {camera.name!r} not calibrated: its focal length and height "
-                        "were estimated from the people's recorded heights; distances "
-                        f"{_metres(rel)}.")
+            if info.get("prior_decided"):
+                kind = camera_kind(camera.kind)
+                sentence = (f"Camera {camera.name!r} not calibrated: its height and tilt were "
+                            "estimated from the people's recorded heights, but they did not "
+                            f"tell its focal length, so that of a typical {kind.description} "
+                            f"is used; distances {_metres(rel)}.")
+            else:
+                sentence = (f"Camera {camera.name!r} not calibrated: its focal length and "
+                            "height were estimated from the people's recorded heights; "
+                            f"distances {_metres(rel)}.")
             return CameraChoice("people", _derived(camera, k, backend, f"{camera.name} "
                                 f"from people ({backend})"), k, rel, sentence, note)
         source = camera.calibration_source or "manual"

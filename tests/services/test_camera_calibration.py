@@ -38,7 +38,7 @@ CHILD_WALK = (CHILD_H, "child", -0.8, 3.0, 1.0, 2.5)  # height, role, x0, z0, dx
 THERAPIST_WALK = (THERAPIST_H, "therapist", 0.8, 6.0, -1.2, -2.5)
 
 
-def _store_run(db, day: str, video, people, seed: int = 3):
+def _store_run(db, day: str, video, people, seed: int = 3, pitch_deg: float = PITCH):
     """A session on `day` with a recording of `video` (no camera) and a finished crmh-p run of
     `people` walking the CMU clip's motion across the room, seen by a camera of F_TRUE px,
     CAMERA_H m above the floor, pitched PITCH degrees down: (recording, run)."""
@@ -51,7 +51,7 @@ def _store_run(db, day: str, video, people, seed: int = 3):
     recording = records.import_recording(db, session.id, video)
     _placer_, info = _placer(db, recording, ProcessingOptions(placement=PlacementMethod.CRMH_P))
     frames = np.arange(0, motion.frame_count, 2)
-    r = _rotation(math.radians(PITCH))
+    r = _rotation(math.radians(pitch_deg))
     rng = np.random.default_rng(seed)
     chunks = []
     for track, (h, role, x0, z0, dx, dz) in enumerate(people, start=1):
@@ -264,3 +264,18 @@ def test_a_camera_gathers_evidence_across_its_sessions(database) -> None:
     assert alone.camera.calibration["runs"] == [both.replaced[0].id]
     assert alone.pose.n_observations < both.pose.n_observations
     assert alone.pose.focal_sd_px > both.pose.focal_sd_px  # less evidence, a wider error bar
+
+
+def test_a_level_camera_keeps_the_default_focal_length_and_says_so(database) -> None:
+    from clinic_app.domain.camera_kinds import camera_kind
+
+    _people(database)
+    recording, _run = _store_run(database, "2026-02-01", shared_file("pose2sim/single_cam01.mp4"),
+                                 [CHILD_WALK, THERAPIST_WALK], pitch_deg=0.0)
+    records.add_camera(database, "level", kind="webcam")
+    set_recording_camera(database, recording.id, "level", replace=False)
+    result = calibrate_camera_from_people(database, "level", bootstrap=20)
+    assert result.pose.focal_from_prior and result.camera.calibration["prior_decided"]
+    assert result.pose.focal_px == pytest.approx(camera_kind("webcam").focal_px(W, H), rel=0.01)
+    sentence = result.replaced[0].parameters["placement"]["camera"]["sentence"]
+    assert "did not tell its focal length" in sentence and "typical webcam" in sentence
