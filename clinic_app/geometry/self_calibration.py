@@ -13,7 +13,8 @@ The foot's image ray d = ((u - cx) / f, (v - cy) / f, 1) meets the plane g . p =
 P_foot = (H - e_foot) / (g . d) d; the head is P_head = P_foot - (e_head - e_foot) g, and its
 projection is compared with the detected head point. A robust least squares (scipy's soft-L1)
 over every standing frame gives (f, H, theta, phi); residuals are relative to the person's
-height in the image, so near and far people count alike.
+height in the image, so near and far people count alike. The robust loss applies to the people's
+residuals only, never to the prior.
 
 Why f is observable at all: without tilt, scaling f and every depth by one factor leaves the
 image unchanged (f / Z is all a level camera sees). With tilt, the vertical lines of standing
@@ -250,24 +251,33 @@ _SCALE = 0.02  # soft-L1 scale: 2 % of the person's image height
 
 def _residuals(params: np.ndarray, obs: StandingObservations, centre: tuple[float, float],
                prior: tuple[float, float]) -> np.ndarray:
+    """Soft-L1 residuals of the head points (as square roots of the loss, so that least
+    squares minimises the robust cost) and the prior's plain residual (never made robust:
+    the prior must keep its full weight however far the data pull)."""
     pred = predict_head_px(params, obs, centre)
     size = np.linalg.norm(obs.foot_px - obs.head_px, axis=-1)[:, None]
-    r = (pred - obs.head_px) / size
+    r = ((pred - obs.head_px) / size).ravel()
     r = np.where(np.isfinite(r), r, 1.0)  # a foot above the horizon: a large, finite residual
+    robust = _SCALE * np.sign(r) * np.sqrt(2.0 * (np.sqrt(1.0 + (r / _SCALE) ** 2) - 1.0))
     log_f0, sd = prior
-    return np.concatenate([r.ravel(), [_SCALE * (params[0] - log_f0) / sd]])
+    return np.concatenate([robust, [_SCALE * (params[0] - log_f0) / sd]])
 
 
 def _solve(obs: StandingObservations, centre: tuple[float, float], prior: tuple[float, float],
-           starts: list[np.ndarray]) -> tuple[np.ndarray, float]:
+           starts: list[np.ndarray], fixed_log_f: float | None = None) -> tuple[np.ndarray, float]:
+    """The best of the fits from `starts`; fixed_log_f pins ln f (only H and the tilt move)."""
     from scipy.optimize import least_squares
 
     lower = np.array([math.log(50.0), math.radians(-45), math.radians(-45), 0.1])
     upper = np.array([math.log(50_000.0), math.radians(85), math.radians(45), 20.0])
+    if fixed_log_f is not None:
+        lower[0], upper[0] = fixed_log_f - 1e-9, fixed_log_f + 1e-9
     best, best_cost = starts[0], math.inf
     for x0 in starts:
-        sol = least_squares(_residuals, np.clip(x0, lower + 1e-9, upper - 1e-9),
-                            bounds=(lower, upper), loss="soft_l1", f_scale=_SCALE,
+        x0 = np.array(x0, dtype=np.float64)
+        if fixed_log_f is not None:
+            x0[0] = fixed_log_f
+        sol = least_squares(_residuals, np.clip(x0, lower, upper), bounds=(lower, upper),
                             args=(obs, centre, prior), x_scale=[0.1, 0.05, 0.05, 0.2])
         if sol.cost < best_cost:
             best, best_cost = sol.x, float(sol.cost)
@@ -305,9 +315,8 @@ def fit_camera_from_people(obs: StandingObservations, image_size: tuple[int, int
     if fixed:
         # The people did not narrow the prior (a nearly level camera, people at one place):
         # keep the prior's focal length and fit only the camera's height and tilt with it.
-        prior = (math.log(prior_focal_px), 1e-4)
-        x, _ = _solve(obs, centre, prior, [np.concatenate([[prior[0]], x_data[1:]])] + starts)
-        sd = _bootstrap(obs, centre, prior, x, bootstrap, seed)
+        x, _ = _solve(obs, centre, prior, [x_data, *starts], fixed_log_f=prior[0])
+        sd = _bootstrap(obs, centre, prior, x, bootstrap, seed, fixed_log_f=prior[0])
         sd[0] = prior_sd_log
     else:
         x, _ = _solve(obs, centre, prior, [x_data])
@@ -337,7 +346,8 @@ def fit_camera_from_people(obs: StandingObservations, image_size: tuple[int, int
 
 
 def _bootstrap(obs: StandingObservations, centre: tuple[float, float],
-               prior: tuple[float, float], x: np.ndarray, n: int, seed: int) -> np.ndarray:
+               prior: tuple[float, float], x: np.ndarray, n: int, seed: int,
+               fixed_log_f: float | None = None) -> np.ndarray:
     """(4,) standard deviations of (ln f, pitch, roll, H) over `n` block-bootstrap refits."""
     groups = np.unique(obs.group)
     index = {g: np.flatnonzero(obs.group == g) for g in groups}
@@ -347,7 +357,7 @@ def _bootstrap(obs: StandingObservations, centre: tuple[float, float],
         pick = np.concatenate([index[g] for g in rng.choice(groups, size=len(groups))])
         sample = StandingObservations(obs.head_px[pick], obs.foot_px[pick], obs.head_m[pick],
                                       obs.foot_m[pick], obs.group[pick])
-        draws.append(_solve(sample, centre, prior, [x])[0])
+        draws.append(_solve(sample, centre, prior, [x], fixed_log_f)[0])
     if len(draws) < 2:
         return np.full(4, np.nan)
     return np.asarray(np.std(np.array(draws), axis=0, ddof=1), dtype=np.float64)
