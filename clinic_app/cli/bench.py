@@ -6,7 +6,7 @@ import argparse
 import importlib
 
 #: name -> module under clinic_app.benchmarks
-BENCHMARKS = ("storage", "placement", "pose", "children", "metrics", "report", "gui",
+BENCHMARKS = ("storage", "placement", "accuracy", "pose", "children", "metrics", "report", "gui",
               "calibration", "robustness")
 
 

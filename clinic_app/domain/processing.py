@@ -20,6 +20,7 @@ class PlacementMethod(enum.StrEnum):
     CRMH = "crmh"  # one focal length for everyone (the original model)
     CRMH_P = "crmh-p"  # focal length from each person's height (the paper)
     METRIC_HEIGHT = "metric-height"  # intrinsics known: scale body to height, LSQ translation
+    FITTED = "fitted"  # intrinsics known: the person's own skeleton fitted to the 2D joints
 
 
 @dataclass(frozen=True)

@@ -16,13 +16,16 @@ The paper writes eq. 1 with x_i alpha_i, its x being measured in box sizes; ours
 half box sizes (the (x, y) of the projection above), hence alpha / 2 here. The result is metres
 in the OpenCV camera frame (x right, y down, z forward).
 
-Three methods share one interface (`Placer`):
+Four methods share one interface (`Placer`):
 - "crmh": one f for everyone (the original model). A small body reads as a far adult.
 - "crmh-p": f from the person's height through the focal model (the paper's contribution).
 - "metric-height": with the camera's intrinsics known, the root-relative body is scaled to the
   person's recorded height (stature from bone lengths, geometry.stature) and the translation is
   solved by confidence-weighted linear least squares against the 2D joints, the way
   body-fitting code estimates the camera translation.
+- "fitted": metric-height frame by frame, then, over each finished track, the person's own
+  skeleton (constant bone lengths from their height) fitted to the 2D joints
+  (geometry.skeleton_fit).
 
 A person with no height on record keeps the regressor's own scale: crmh-p then uses f of the
 stature the body was regressed with (what the model itself assumed), metric-height does not
@@ -348,6 +351,15 @@ def height_scale(
                                     placer=placer)
 
 
+@dataclass
+class FittedPlacer(MetricHeightPlacer):
+    """`fitted`: frame by frame as metric-height (the first guess, and what roles are decided
+    on while a recording streams); over a finished track the person's own skeleton is fitted
+    to their 2D joints (geometry.skeleton_fit, services.fitting)."""
+
+    name: str = PlacementMethod.FITTED.value
+
+
 def place_joints(
     placer: Placer,
     people: Sequence[PersonFrame],
@@ -421,9 +433,11 @@ def make_placer(
         )  # fmt: skip
     if intrinsics is None:
         raise InvalidInput(
-            "Metric-height placement needs the camera's intrinsics; calibrate the camera "
-            "(checkerboard) or enter its factory values first."
+            f"{'Fitted' if m is PlacementMethod.FITTED else 'Metric-height'} placement needs the "
+            "camera's intrinsics; calibrate the camera (checkerboard) or enter its factory "
+            "values first."
         )
     if intrinsics.fx <= 0 or intrinsics.fy <= 0:
         raise InvalidInput("The camera's focal lengths must be positive pixels.")
-    return MetricHeightPlacer(intrinsics=intrinsics, mu=mu, stature_ratio=stature_ratio)
+    cls = FittedPlacer if m is PlacementMethod.FITTED else MetricHeightPlacer
+    return cls(intrinsics=intrinsics, mu=mu, stature_ratio=stature_ratio)

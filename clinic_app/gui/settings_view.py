@@ -22,6 +22,7 @@ PLACEMENT_LABELS = {
     "crmh-p": "CRMH-p: focal length from each person's height (recommended)",
     "crmh": "CRMH: one focal length for everyone",
     "metric-height": "Known camera: scale each body to its recorded height",
+    "fitted": "Known camera: fit each person's own skeleton to the 2D joints (most accurate)",
 }
 
 

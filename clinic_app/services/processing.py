@@ -155,7 +155,9 @@ def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any,
         focal_px = 0.5 * (intrinsics.fx + intrinsics.fy)
     if opts.placement is PlacementMethod.CRMH:
         info["focal_px"] = focal_px
-    if opts.placement is PlacementMethod.METRIC_HEIGHT and intrinsics is not None:
+    if opts.placement in (PlacementMethod.METRIC_HEIGHT, PlacementMethod.FITTED) and (
+        intrinsics is not None
+    ):
         info["intrinsics"] = dataclasses.asdict(intrinsics)
     placer = make_placer(opts.placement, focal_model=focal_model, focal_px=focal_px,
                          intrinsics=intrinsics, mu=opts.mu)
@@ -224,6 +226,11 @@ def process_recording(
     recording = records.get_recording(db, recording_id)
     session = records.get_session(db, recording.session_id)
     placer, placer_info = _placer(db, recording, opts)
+    # fitted: processed frame by frame as metric-height, then fitted from what was stored
+    fit_after = opts.placement is PlacementMethod.FITTED
+    if fit_after:
+        opts.placement = PlacementMethod.METRIC_HEIGHT
+        placer_info["method"] = PlacementMethod.METRIC_HEIGHT.value
     estimator = create_estimator(opts.backend, **opts.estimator)
     try:
         runs = RunRepository(db)
@@ -232,7 +239,7 @@ def process_recording(
         if not again:
             finished = _finished_run(runs, recording, opts, params)
             if finished is not None:
-                return finished
+                return _fitted(db, finished, task, timings) if fit_after else finished
         rec_id = stored_id(recording.id)
         run = runs.find_resumable_run(rec_id, opts.backend, opts.placement, params)
         if run is None:
@@ -272,9 +279,25 @@ def process_recording(
         run = runs.set_status(run_id, RunStatus.DONE, fps_measured=fps)
         if task is not None:
             task.progress(1.0, f"Done: {run.frames_done} frames")
-        return run
+        return _fitted(db, run, task, timings) if fit_after else run
     finally:
         estimator.close()
+
+
+def _fitted(db: Database, run: ProcessingRun, task: TaskContext | None,
+            timings: dict[str, float]) -> ProcessingRun:
+    """The fitted run derived from `run` (made now unless one is stored already)."""
+    from clinic_app.persistence.repositories import RunRepository
+    from clinic_app.services.fitting import fit_run
+
+    for other in reversed(RunRepository(db).runs_for_recording(run.recording_id)):
+        if other.parameters.get("fitted_from") == run.id and other.status is RunStatus.DONE:
+            return other
+    t0 = time.perf_counter()
+    assert run.id is not None
+    fitted = fit_run(db, run.id, task=task)
+    timings["fit"] = timings.get("fit", 0.0) + time.perf_counter() - t0
+    return fitted
 
 
 def _finished_run(runs: Any, recording: Any, opts: ProcessingOptions,

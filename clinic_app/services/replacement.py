@@ -124,8 +124,13 @@ def replace_series(series: SkeletonSeries, placer: Any, height_m: float | None,
                                body_scale=np.full(ok.size, scale))
     joints = out.astype(np.float32)
     valid = series.valid & np.isfinite(joints).all(axis=(1, 2))
-    return dataclasses.replace(series, joints_3d=joints, valid=valid,
-                               body_scale=np.full(len(series), scale, np.float32))
+    placed = dataclasses.replace(series, joints_3d=joints, valid=valid,
+                                 body_scale=np.full(len(series), scale, np.float32))
+    if getattr(placer, "name", None) == "fitted":
+        from clinic_app.services.fitting import fit_series
+
+        placed = fit_series(placed, placer.intrinsics, height_m, image_size)
+    return placed
 
 
 def _chunk(series: SkeletonSeries, lo: int, hi: int, role: TrackRole, cue: str) -> TrackChunk | None:
@@ -161,11 +166,11 @@ def replace_with_roles(db: Database, run_id: int, *,
     or calibrated since: services.camera_calibration); the new run records it.
     Raises InvalidInput for a run that is not finished (resume it first) or holds no person.
     """
-    from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+    from clinic_app.persistence.repositories import SkeletonRepository
     from clinic_app.pose.filtering import FilterParams, filter_series
     from clinic_app.services import records
 
-    runs, skeletons = RunRepository(db), SkeletonRepository(db)
+    skeletons = SkeletonRepository(db)
     run = _finished(db, run_id)
     tracks = skeletons.tracks(run_id)
     if not tracks:
@@ -181,8 +186,6 @@ def replace_with_roles(db: Database, run_id: int, *,
     image_size = (int(recording.width), int(recording.height))
 
     roles = {t.track_id: (t.manual_role or t.role, t.role_cue) for t in tracks}
-    evidence = {t.track_id: (t.suggested_role, t.suggested_cue, t.role_confidence, t.role_reason)
-                for t in tracks}
     placed: list[SkeletonSeries] = []
     for k, info in enumerate(tracks):
         if task is not None:
@@ -201,8 +204,26 @@ def replace_with_roles(db: Database, run_id: int, *,
         "replaced_from": int(run_id),
         "roles": {str(t): r for t, (r, _) in sorted(roles.items())},
     }
-    new = runs.create_run(stored_id(recording.id, "recording"), run.backend, run.backend_version,
-                          run.placement, derived)
+    done = store_derived_run(db, run, tracks, placed, roles, derived, run.placement)
+    if task is not None:
+        task.progress(1.0, f"Run {done.id} holds the corrected placement")
+    return done
+
+
+def store_derived_run(db: Database, run: ProcessingRun, tracks: Sequence[Any],
+                      placed: Sequence[SkeletonSeries], roles: dict[int, tuple[str, str]],
+                      parameters: dict[str, Any], placement: Any) -> ProcessingRun:
+    """A new finished run of `run`'s recording holding `placed`, chunk by chunk.
+
+    The user's manual roles of `tracks` are carried over; the old run stays as it was.
+    """
+    from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+
+    runs, skeletons = RunRepository(db), SkeletonRepository(db)
+    evidence = {t.track_id: (t.suggested_role, t.suggested_cue, t.role_confidence, t.role_reason)
+                for t in tracks}
+    new = runs.create_run(stored_id(run.recording_id, "recording"), run.backend,
+                          run.backend_version, placement, parameters)
     new_id = stored_id(new.id, "run")
     runs.set_status(new_id, RunStatus.RUNNING)
     last = max((int(s.frames[-1]) + 1 for s in placed if len(s)), default=0)
@@ -218,10 +239,7 @@ def replace_with_roles(db: Database, run_id: int, *,
     for t in tracks:
         if t.manual_role is not None:
             skeletons.set_manual_role(new_id, t.track_id, t.manual_role)
-    done = runs.set_status(new_id, RunStatus.DONE, fps_measured=run.fps_measured)
-    if task is not None:
-        task.progress(1.0, f"Run {new_id} holds the corrected placement")
-    return done
+    return runs.set_status(new_id, RunStatus.DONE, fps_measured=run.fps_measured)
 
 
 def set_roles_and_replace(db: Database, run_id: int, roles: dict[int, str | None], *,

@@ -1,0 +1,186 @@
+"""`clinic-app bench accuracy`: metric 3D of each placement against the Pose2Sim reference.
+
+Set-up: ../shared/data/pose2sim/single_cam01.mp4 and single_cam02.mp4 (1080 x 1920, 60 fps,
+100 frames), each through its own calibrated camera (calibration.toml: cam_01, cam_02), against
+single_triangulated.trc (a multi-camera triangulation of OpenPose BODY_25B joints). The man's
+height is the reference's own: the median stature of its skeleton (geometry.stature, body25b's
+ratio). The bundled BlazePose backend reads each clip at 640 px long side, as processing does;
+the man is the tallest person in 2D, his left/right swaps are repaired as processing does
+(pose.swaps); keypoints are mapped back to full-frame pixels.
+
+Placements: crmh-p with the focal model derived from the camera's intrinsics (what processing
+uses for a calibrated camera), metric-height, and fitted (services.fitting, from the per-frame
+metric-height placement and the stored 2D joints, as after processing). Printed per view:
+absolute and root-aligned RMSE (eq. 5, mean over frames), depth bias (+ = too far), per joint
+(like with like: the nose for the head, geometry.correspondence); then the pose backend's
+frames per second (process CPU time), the fit's time, and the frames per second of the two
+together. Anything tuned was tuned on cam01; cam02 is the check.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+DESCRIPTION = "metric 3D accuracy of crmh-p, metric-height and fitted against the Pose2Sim TRC"
+VIEWS = ("cam01", "cam02")
+PLACEMENTS = ("crmh-p", "metric-height", "fitted")
+LONG_SIDE = 640
+
+
+def _default_dir() -> Path:
+    return Path(__file__).resolve().parents[2].parent / "shared" / "data" / "pose2sim"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--data", type=Path, default=None,
+                        help="the Pose2Sim demo folder (default: ../shared/data/pose2sim)")
+    parser.add_argument("--views", nargs="+", default=list(VIEWS), choices=VIEWS)
+    parser.add_argument("--json", type=Path, default=None, help="also write the figures here")
+
+
+def reference(data: Path) -> dict[str, Any]:
+    """The TRC in world metres, its stature, and the cameras."""
+    from clinic_app.geometry.stature import estimate_stature_m
+    from clinic_app.io.pose2sim_calibration import read_pose2sim_calibration
+    from clinic_app.io.trc import read_trc
+
+    trc = read_trc(data / "single_triangulated.trc")
+    cameras = read_pose2sim_calibration(data / "calibration.toml")
+    world = trc.points[..., [2, 0, 1]]  # MANIFEST: X_world = Z_trc, Y_world = X_trc, Z_world = Y_trc
+    stature = float(np.nanmedian(estimate_stature_m(trc.points, "body25b")))
+    return {"world": world, "stature_m": stature, "cameras": cameras}
+
+
+def track_man(video: Path) -> tuple[Any, float, tuple[int, int], int]:
+    """(SkeletonSeries of the man in full-frame px with root-relative joints, pose CPU s, size,
+    frames): the tallest person in 2D of every frame, swaps repaired."""
+    from clinic_app.domain.skeleton import SkeletonSeries
+    from clinic_app.pose.factory import create_estimator
+    from clinic_app.pose.swaps import SwapRepair
+    from clinic_app.pose.video import FrameSource
+
+    estimator = create_estimator("blazepose")
+    frames: list[tuple[int, list[Any]]] = []
+    cpu = time.process_time()
+    try:
+        with FrameSource(video, max_long_side=LONG_SIDE) as source:
+            for i, frame in source:
+                people = estimator.estimate(frame, i)
+                man = max(people, key=lambda p: float(np.ptp(p.keypoints_2d[:, 1])), default=None)
+                frames.append((i, [dataclasses.replace(man, track_id=0)] if man else []))
+            scale, fps = source.scale, float(source.info.fps)
+            size = source.info.width, source.info.height
+    finally:
+        estimator.close()
+    cpu = time.process_time() - cpu
+    SwapRepair(convention=estimator.convention, fps=fps).repair(frames)
+    n = len(frames)
+    people = [f[1][0] if f[1] else None for f in frames]
+    ok = np.array([p is not None for p in people])
+
+    def stack(attr: str, shape: tuple[int, ...], div: float = 1.0) -> np.ndarray:
+        out = np.full((n, *shape), np.nan, dtype=np.float32)
+        for k, p in enumerate(people):
+            if p is not None:
+                out[k] = np.asarray(getattr(p, attr)) / div
+        return out
+
+    series = SkeletonSeries(
+        run_id=None, track_id=0, role="unknown", convention=estimator.convention,
+        frames=np.arange(n, dtype=np.int32), joints_3d=stack("joints_3d", (33, 3)),
+        keypoints_2d=stack("keypoints_2d", (33, 2), scale), confidences=stack("confidences", (33,)),
+        boxes=stack("box_xyxy", (4,), scale), valid=ok, fps=fps,
+    )  # fmt: skip
+    return series, cpu, size, n
+
+
+def place(series: Any, method: str, intrinsics: Any, height_m: float, size: tuple[int, int]):
+    """The man placed by `method` (crmh-p, metric-height or fitted): (joints, fit seconds)."""
+    from clinic_app.geometry.focal_fit import focal_model_from_intrinsics
+    from clinic_app.geometry.placement import make_placer
+    from clinic_app.pose.blazepose import BODY_STATURE_M
+    from clinic_app.services.fitting import fit_series
+    from clinic_app.services.replacement import replace_series
+
+    if method == "crmh-p":
+        model = focal_model_from_intrinsics(0.5 * (intrinsics.fx + intrinsics.fy), BODY_STATURE_M,
+                                            name="intrinsics")  # fmt: skip
+        placer = make_placer("crmh-p", focal_model=model)
+    else:
+        placer = make_placer("metric-height", intrinsics=intrinsics)
+    placed = replace_series(series, placer, height_m, size)
+    if method != "fitted":
+        return placed.joints_3d, 0.0
+    t0 = time.process_time()
+    fitted = fit_series(placed, intrinsics, height_m, size)
+    return fitted.joints_3d, time.process_time() - t0
+
+
+def measure(data: Path, views: list[str]) -> dict[str, Any]:
+    """Everything the benchmark prints, as plain data (see the module docstring)."""
+    from clinic_app.domain.sessions import CameraIntrinsics
+    from clinic_app.metrics.accuracy import placement_accuracy
+
+    ref = reference(data)
+    out: dict[str, Any] = {"stature_m": ref["stature_m"], "views": {}}
+    for view in views:
+        camera = ref["cameras"][f"cam_0{view[-1]}"]
+        series, pose_cpu, size, n = track_man(data / f"single_{view}.mp4")
+        k = camera.intrinsics
+        # the calibration states 1088 px wide; the clip is 1080 wide on the same pixel grid
+        intrinsics = CameraIntrinsics(k.fx, k.fy, k.cx, k.cy, *size)
+        truth = camera.world_to_camera(ref["world"])
+        view_out: dict[str, Any] = {"frames": n, "pose_cpu_s": pose_cpu, "placements": {}}
+        for method in PLACEMENTS:
+            joints, fit_s = place(series, method, intrinsics, ref["stature_m"], size)
+            acc = placement_accuracy(method, joints, series.convention, truth, "body25b")
+            view_out["placements"][method] = acc.as_dict() | {"fit_cpu_s": fit_s}
+        fit_s = view_out["placements"]["fitted"]["fit_cpu_s"]
+        view_out["pose_fps"] = n / pose_cpu if pose_cpu > 0 else float("nan")
+        view_out["fps_with_fitting"] = n / (pose_cpu + fit_s) if pose_cpu + fit_s > 0 else 0.0
+        out["views"][view] = view_out
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from clinic_app.domain.errors import ClinicError
+
+    data = args.data or _default_dir()
+    if not (data / "single_triangulated.trc").is_file():
+        print(f"The Pose2Sim demo was not found in {data}; pass --data FOLDER.")
+        return 2
+    try:
+        figures = measure(data, list(args.views))
+    except ClinicError as exc:
+        print(exc.user_message)
+        return 2
+    print(f"accuracy benchmark: Pose2Sim single-person clips, the man's stature from the "
+          f"reference {figures['stature_m']:.3f} m; metres, camera frame; tuned on cam01 only")
+    for view, v in figures["views"].items():
+        print()
+        print(f"{view}: {v['frames']} frames | pose {v['pose_fps']:.1f} fps (process CPU) | "
+              f"fit {v['placements']['fitted']['fit_cpu_s']:.2f} s | with fitting "
+              f"{v['fps_with_fitting']:.1f} fps")
+        print(f"  {'placement':>13} | {'rmse':>6} {'root-al':>7} {'d.bias':>7} | x/y/z rmse")
+        for name, p in v["placements"].items():
+            ax = "/".join(f"{a:.3f}" for a in p["per_axis_rmse_m"])
+            print(f"  {name:>13} | {p['rmse_m']:6.3f} {p['rmse_root_aligned_m']:7.3f} "
+                  f"{p['depth_bias_m']:+7.3f} | {ax}")
+        print(f"  per joint rmse (depth bias): {' | '.join(PLACEMENTS)}")
+        joints = list(v["placements"]["fitted"]["per_joint_m"])
+        for j in joints:
+            cells = [f"{v['placements'][m]['per_joint_m'][j]:.3f} "
+                     f"({v['placements'][m]['per_joint_depth_bias_m'][j]:+.3f})"
+                     for m in PLACEMENTS]  # fmt: skip
+            print(f"    {j:>14}: " + " | ".join(cells))
+    if args.json is not None:
+        args.json.write_text(json.dumps(figures, indent=2), encoding="utf-8")
+        print(f"figures written to {args.json}")
+    return 0
