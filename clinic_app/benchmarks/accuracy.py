@@ -61,7 +61,7 @@ def reference(data: Path) -> dict[str, Any]:
 def track_man(video: Path) -> tuple[Any, float, tuple[int, int], int]:
     """(SkeletonSeries of the man in full-frame px with root-relative joints, pose CPU s, size,
     frames): the tallest person in 2D of every frame, swaps repaired."""
-    from clinic_app.domain.skeleton import SkeletonSeries
+    from clinic_app.domain.skeleton import SkeletonSeries, TrackRole
     from clinic_app.pose.factory import create_estimator
     from clinic_app.pose.swaps import SwapRepair
     from clinic_app.pose.video import FrameSource
@@ -74,7 +74,8 @@ def track_man(video: Path) -> tuple[Any, float, tuple[int, int], int]:
             for i, frame in source:
                 people = estimator.estimate(frame, i)
                 man = max(people, key=lambda p: float(np.ptp(p.keypoints_2d[:, 1])), default=None)
-                frames.append((i, [dataclasses.replace(man, track_id=0)] if man else []))
+                frames.append((i, [dataclasses.replace(man, track_id=0)] if man is not None
+                                   else []))
             scale, fps = source.scale, float(source.info.fps)
             size = source.info.width, source.info.height
     finally:
@@ -82,18 +83,18 @@ def track_man(video: Path) -> tuple[Any, float, tuple[int, int], int]:
     cpu = time.process_time() - cpu
     SwapRepair(convention=estimator.convention, fps=fps).repair(frames)
     n = len(frames)
-    people = [f[1][0] if f[1] else None for f in frames]
-    ok = np.array([p is not None for p in people])
+    found: list[Any] = [f[1][0] if f[1] else None for f in frames]
+    ok = np.array([p is not None for p in found])
 
     def stack(attr: str, shape: tuple[int, ...], div: float = 1.0) -> np.ndarray:
         out = np.full((n, *shape), np.nan, dtype=np.float32)
-        for k, p in enumerate(people):
+        for k, p in enumerate(found):
             if p is not None:
                 out[k] = np.asarray(getattr(p, attr)) / div
         return out
 
     series = SkeletonSeries(
-        run_id=None, track_id=0, role="unknown", convention=estimator.convention,
+        run_id=None, track_id=0, role=TrackRole.UNKNOWN, convention=estimator.convention,
         frames=np.arange(n, dtype=np.int32), joints_3d=stack("joints_3d", (33, 3)),
         keypoints_2d=stack("keypoints_2d", (33, 2), scale), confidences=stack("confidences", (33,)),
         boxes=stack("box_xyxy", (4,), scale), valid=ok, fps=fps,

@@ -28,6 +28,7 @@ COMMAND_MODULES = (
     "export",
     "metrics",
     "report",
+    "validate",
     "focal",
     "models",
     "db",

@@ -1,4 +1,5 @@
-"""`clinic-app export RUN_ID -o skeletons.csv`: a run's 3D skeletons as CSV."""
+"""`clinic-app export RUN_ID -o skeletons.csv`: a run's 3D skeletons as CSV; one person
+as TRC or C3D with `--track ID -o person.trc`."""
 
 from __future__ import annotations
 
@@ -17,11 +18,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--filtered", action="store_true",
                         help="the smoothed, gap-filled series instead of the raw one")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing file")
+    parser.add_argument("--track", type=int, metavar="ID",
+                        help="one person, as TRC (.trc, OpenSim/Pose2Sim) or C3D (.c3d): the "
+                        "output's suffix chooses")
+    parser.add_argument("--y-up", action="store_true",
+                        help="TRC/C3D with y up and z towards the camera (OpenSim's axes)")
     parser.set_defaults(handler=_export)
 
 
 def _export(args: argparse.Namespace) -> int:
-    from clinic_app.services.export import export_run_csv
+    from clinic_app.domain.errors import InvalidInput
+    from clinic_app.services.export import PERSON_FORMATS, export_person, export_run_csv
+
+    if args.output.suffix.lower() in PERSON_FORMATS:
+        if args.track is None:
+            raise InvalidInput("A TRC or C3D file holds one person: name it with --track ID.")
+        frames = export_person(open_db(args), args.run_id, args.track, args.output,
+                               filtered=args.filtered, y_up=args.y_up, overwrite=args.overwrite)
+        print(f"Wrote {frames} frames of person {args.track} to {args.output}.")
+        return 0
 
     rows = export_run_csv(open_db(args), args.run_id, args.output, filtered=args.filtered,
                           overwrite=args.overwrite)

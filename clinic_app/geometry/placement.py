@@ -25,7 +25,7 @@ Four methods share one interface (`Placer`):
   body-fitting code estimates the camera translation.
 - "fitted": metric-height frame by frame, then, over each finished track, the person's own
   skeleton (constant bone lengths from their height) fitted to the 2D joints
-  (geometry.skeleton_fit).
+  (pose.skeleton_fit).
 
 A person with no height on record keeps the regressor's own scale: crmh-p then uses f of the
 stature the body was regressed with (what the model itself assumed), metric-height does not
@@ -355,7 +355,7 @@ def height_scale(
 class FittedPlacer(MetricHeightPlacer):
     """`fitted`: frame by frame as metric-height (the first guess, and what roles are decided
     on while a recording streams); over a finished track the person's own skeleton is fitted
-    to their 2D joints (geometry.skeleton_fit, services.fitting)."""
+    to their 2D joints (pose.skeleton_fit, services.fitting)."""
 
     name: str = PlacementMethod.FITTED.value
 

@@ -79,6 +79,12 @@ def read_trc(path: str | os.PathLike[str]) -> TrcData:
             raise InvalidInput(f"{p.name}, line {number}: a value is not a number.") from exc
     if not rows:
         raise InvalidInput(f"{p.name} holds no frames.")
+    stated = header.get("NumFrames", "")
+    if stated.isdigit() and len(rows) < int(stated):
+        raise InvalidInput(
+            f"{p.name} holds {len(rows)} frames of the {stated} its header states (last line "
+            f"{number}); the file looks cut short: export it again."
+        )
     table = np.asarray(rows, dtype=np.float64)
     points = table[:, 2:].reshape(len(rows), n_markers, 3) * _UNIT_TO_M[units]
     return TrcData(
@@ -89,3 +95,39 @@ def read_trc(path: str | os.PathLike[str]) -> TrcData:
         rate_hz=rate,
         units=units,
     )
+
+
+def write_trc(
+    path: str | os.PathLike[str],
+    markers: tuple[str, ...] | list[str],
+    points_m: np.ndarray,
+    rate_hz: float,
+    *,
+    frame_numbers: np.ndarray | None = None,
+) -> Path:
+    """Write (N, M, 3) points in metres as a TRC file (written whole or not at all).
+
+    NaN points are left empty, as Pose2Sim and OpenSim expect. Frame numbers default to 1..N.
+    """
+    from clinic_app.io.atomic import atomic_write
+
+    pts = np.asarray(points_m, dtype=np.float64)
+    n, m = pts.shape[0], len(markers)
+    if pts.shape != (n, m, 3) or n == 0:
+        raise InvalidInput(f"A TRC needs (frames, {m} markers, 3) points; got {pts.shape}.")
+    if not rate_hz > 0:
+        raise InvalidInput("A TRC needs a positive frame rate.")
+    numbers = np.arange(1, n + 1) if frame_numbers is None else np.asarray(frame_numbers)
+    target = Path(path)
+    with atomic_write(target, "w", newline="") as fh:
+        fh.write(f"PathFileType\t4\t(X/Y/Z)\t{target.name}\n")
+        fh.write("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\t"
+                 "OrigDataStartFrame\tOrigNumFrames\n")
+        fh.write(f"{rate_hz:g}\t{rate_hz:g}\t{n}\t{m}\tm\t{rate_hz:g}\t{int(numbers[0])}\t{n}\n")
+        fh.write("Frame#\tTime\t" + "".join(f"{name}\t\t\t" for name in markers) + "\n")
+        fh.write("\t\t" + "\t".join(f"X{k}\tY{k}\tZ{k}" for k in range(1, m + 1)) + "\n")
+        for i in range(n):
+            cells = ["" if not np.isfinite(v) else f"{v:.6f}" for v in pts[i].reshape(-1)]
+            fh.write(f"{int(numbers[i])}\t{(numbers[i] - numbers[0]) / rate_hz:.6f}\t"
+                     + "\t".join(cells) + "\n")
+    return target

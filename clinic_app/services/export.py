@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import csv
 import os
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from clinic_app.domain.errors import NotFound
+from clinic_app.domain.errors import InvalidInput, NotFound
 from clinic_app.io.atomic import atomic_write
 
 if TYPE_CHECKING:
@@ -60,3 +61,49 @@ def export_run_csv(db: Database, run_id: int, path: str | os.PathLike[str], *,
                                      f"{float(s.confidences[k, j]):.4f}"))
                     rows += 1
     return rows
+
+
+#: Formats a person's skeleton can be written in, by file suffix.
+PERSON_FORMATS = (".trc", ".c3d")
+
+
+def export_person(db: Database, run_id: int, track_id: int, path: str | os.PathLike[str], *,
+                  filtered: bool = False, y_up: bool = False, overwrite: bool = False) -> int:
+    """Write one person (track) of a run as TRC (OpenSim, Pose2Sim) or C3D; returns frames.
+
+    One row per frame from the person's first to last frame, NaN (empty) where they were not
+    reconstructed; markers are the joint names of the run's convention. Metres, camera frame
+    (x right, y down, z forward), or with y_up the same points turned half round the x axis
+    (x right, y up, z towards the camera), as OpenSim expects. The path is checked first
+    (services.outputs), as for the CSV.
+    """
+    from clinic_app.geometry.conventions import get_convention
+    from clinic_app.io.c3d import write_c3d
+    from clinic_app.io.trc import write_trc
+    from clinic_app.persistence.repositories import SkeletonRepository
+    from clinic_app.services.outputs import checked_output
+
+    suffix = Path(path).suffix.lower()
+    if suffix not in PERSON_FORMATS:
+        raise InvalidInput(f"A person is exported as {' or '.join(PERSON_FORMATS)}; "
+                           f"{Path(path).name} is neither.")
+    target = checked_output(db, path, overwrite=overwrite, what="the export",
+                            example=f"person{suffix}")
+    repo = SkeletonRepository(db)
+    if track_id not in {t.track_id for t in repo.tracks(run_id)}:
+        raise NotFound(f"Run {run_id} has no person (track) {track_id}.")
+    s = repo.load_series(run_id, track_id, filtered=filtered)
+    if not s.valid.any():
+        raise NotFound(f"Person {track_id} of run {run_id} was never reconstructed.")
+    first, last = int(s.frames[s.valid][0]), int(s.frames[s.valid][-1])
+    points = np.full((last - first + 1, s.joints_3d.shape[1], 3), np.nan)
+    keep = s.valid & (s.frames >= first) & (s.frames <= last)
+    points[s.frames[keep] - first] = s.joints_3d[keep]
+    if y_up:
+        points = points * np.array([1.0, -1.0, -1.0])
+    markers = get_convention(s.convention).joints
+    if suffix == ".trc":
+        write_trc(target, markers, points, s.fps, frame_numbers=np.arange(first, last + 1))
+    else:
+        write_c3d(target, markers, points, s.fps)
+    return int(points.shape[0])

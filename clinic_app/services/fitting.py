@@ -4,7 +4,7 @@ A second pass from what a run stored (2D keypoints, confidences, the placed back
 processing keeps its speed: the pose model never runs again. Each track is cut into stretches
 of consecutive frames (a gap of more than `MAX_GAP_FRAMES` starts a new one, since smoothness
 means nothing across it) and long stretches into windows of `WINDOW_FRAMES`, each fitted in one
-batched optimisation (geometry.skeleton_fit). The result is a new run (placement `fitted`,
+batched optimisation (pose.skeleton_fit). The result is a new run (placement `fitted`,
 parameters naming the run it came from); the old run stays as it was.
 """
 
@@ -23,8 +23,8 @@ from clinic_app.domain.skeleton import SkeletonSeries
 from clinic_app.domain.task import TaskContext
 
 if TYPE_CHECKING:
-    from clinic_app.geometry.skeleton_fit import FitWeights
     from clinic_app.persistence.database import Database
+    from clinic_app.pose.skeleton_fit import FitWeights
 
 #: Frames fitted together (bone lengths are refined over them; memory grows with it).
 WINDOW_FRAMES = 600
@@ -73,7 +73,7 @@ def fit_series(
     `series.joints_3d` are the per-frame placed joints (first guess and backend body);
     keypoints are in the pixels of `image_size`. height_m None: the body's own stature.
     """
-    from clinic_app.geometry.skeleton_fit import fit_skeleton, to_convention, to_fit_joints
+    from clinic_app.pose.skeleton_fit import fit_skeleton, to_convention, to_fit_joints
     from clinic_app.services.replacement import root_relative
 
     k = intrinsics

@@ -17,6 +17,7 @@ recording, so they show the corrected placement at once.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -211,7 +212,7 @@ def replace_with_roles(db: Database, run_id: int, *,
 
 
 def store_derived_run(db: Database, run: ProcessingRun, tracks: Sequence[Any],
-                      placed: Sequence[SkeletonSeries], roles: dict[int, tuple[str, str]],
+                      placed: Sequence[SkeletonSeries], roles: dict[int, tuple[Any, str]],
                       parameters: dict[str, Any], placement: Any) -> ProcessingRun:
     """A new finished run of `run`'s recording holding `placed`, chunk by chunk.
 

@@ -19,7 +19,8 @@ torch, all frames at once):
   front, which one view's projection does not say);
 - smoothness: w_s |X_j(t+1) - 2 X_j(t) + X_j(t-1)|^2 / (H^2 dt^4), per second^2 of stature;
 - joint limits: w_l relu(bend)^2 where a knee bends forwards;
-- proportions: w_g sum (log-factor / 0.1)^2 (a bone rarely differs by more than 10 %).
+- proportions: w_g sum (log-factor / sigma)^2, sigma = 3 % (one view sees a bone's length only
+  where it lies across the line of sight, and a few px of 2D error are several per cent).
 
 torch is imported lazily (only here); the loss is a few thousand small tensors, so the CPU is
 the right device and no GPU is asked for.
@@ -68,11 +69,12 @@ FIT_STATURE_SCALE: dict[str, float] = {"blazepose33": 0.962, "fit20": 1.0}
 class FitWeights:
     """Weights of the loss terms (module docstring); tuned on single_cam01 only."""
 
-    tau: float = 0.02  # robust scale of the reprojection error, fraction of the 2D height
+    tau: float = 0.01  # robust scale of the reprojection error, fraction of the 2D height
     prior: float = 0.5
-    smooth: float = 2e-6
+    smooth: float = 2e-5
     limits: float = 10.0
     proportions: float = 0.05
+    proportion_sigma: float = 0.03  # how far a bone group may stray from the tables (log)
     iterations: int = 150
 
 
@@ -234,7 +236,7 @@ def fit_skeleton(
             acc = X[2:] - 2 * X[1:-1] + X[:-2]
             total = total + w.smooth * (acc**2).sum() / (height_m**2 * dt**4) / frames
         total = total + w.limits * _limit_penalty(X) / frames
-        return total + w.proportions * ((logf / 0.1) ** 2).sum()
+        return total + w.proportions * ((logf / w.proportion_sigma) ** 2).sum()
 
     timings = {"setup": time.perf_counter() - started}
     t1 = time.perf_counter()

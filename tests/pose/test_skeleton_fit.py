@@ -15,7 +15,7 @@ from clinic_app.geometry.anthropometry import (
     proportions_for,
     stature_of,
 )
-from clinic_app.geometry.skeleton_fit import fit_skeleton, to_convention
+from clinic_app.pose.skeleton_fit import fit_skeleton, to_convention
 from tests.conftest import shared_file
 
 CAMERA = CameraIntrinsics(1060.0, 1060.0, 958.2, 534.6, 1920, 1080)
@@ -131,7 +131,7 @@ def test_nothing_to_fit_gives_a_sentence():
 def test_joints_the_skeleton_does_not_fit_follow_their_nearest_fitted_joint():
     """BlazePose's ears and fingers keep their offsets from the fitted head and wrists."""
     from clinic_app.geometry.joint_sets import BLAZEPOSE33
-    from clinic_app.geometry.skeleton_fit import FIT_SOURCES
+    from clinic_app.pose.skeleton_fit import FIT_SOURCES
 
     truth = _truth(1.7, frames=2)
     i = BLAZEPOSE33.index
