@@ -14,7 +14,9 @@ metric-height placement and the stored 2D joints, as after processing). Printed 
 absolute and root-aligned RMSE (eq. 5, mean over frames), depth bias (+ = too far), per joint
 (like with like: the nose for the head, geometry.correspondence); then the pose backend's
 frames per second (process CPU time), the fit's time, and the frames per second of the two
-together. Anything tuned was tuned on cam01; cam02 is the check.
+together, for this 100-frame clip and for a long recording (the fit's cost is mostly per
+iteration: over a 600-frame window it costs far less per frame). Anything tuned was tuned on
+cam01; cam02 is the check.
 """
 
 from __future__ import annotations
@@ -124,8 +126,30 @@ def place(series: Any, method: str, intrinsics: Any, height_m: float, size: tupl
     return fitted.joints_3d, time.process_time() - t0
 
 
+def _long_window_fit_ms(series: Any, intrinsics: Any, height_m: float,
+                        size: tuple[int, int]) -> float:
+    """Fit CPU ms per frame over one full window (services.fitting.WINDOW_FRAMES) of a long
+    recording: the clip played forwards, backwards, forwards... (motion stays continuous).
+    The fit's cost is mostly per iteration, not per frame, so a 100-frame clip overstates it."""
+    import dataclasses as dc
+
+    from clinic_app.services.fitting import WINDOW_FRAMES
+
+    order = np.concatenate([np.arange(len(series)), np.arange(len(series))[::-1]])
+    idx = np.resize(order, WINDOW_FRAMES)
+    long = dc.replace(
+        series, frames=np.arange(WINDOW_FRAMES, dtype=np.int32), joints_3d=series.joints_3d[idx],
+        keypoints_2d=series.keypoints_2d[idx], confidences=series.confidences[idx],
+        boxes=series.boxes[idx], valid=series.valid[idx],
+    )  # fmt: skip
+    _, seconds = place(long, "fitted", intrinsics, height_m, size)
+    return 1e3 * seconds / WINDOW_FRAMES
+
+
 def measure(data: Path, views: list[str]) -> dict[str, Any]:
     """Everything the benchmark prints, as plain data (see the module docstring)."""
+    import torch  # noqa: F401 - imported once per process, as processing does, not per fit
+
     from clinic_app.domain.sessions import CameraIntrinsics
     from clinic_app.metrics.accuracy import placement_accuracy
 
@@ -143,15 +167,20 @@ def measure(data: Path, views: list[str]) -> dict[str, Any]:
             joints, fit_s = place(series, method, intrinsics, ref["stature_m"], size)
             acc = placement_accuracy(method, joints, series.convention, truth, "body25b")
             view_out["placements"][method] = acc.as_dict() | {"fit_cpu_s": fit_s}
+        view_out["fit_ms_per_frame_long"] = _long_window_fit_ms(series, intrinsics,
+                                                                 ref["stature_m"], size)
         fit_s = view_out["placements"]["fitted"]["fit_cpu_s"]
         view_out["pose_fps"] = n / pose_cpu if pose_cpu > 0 else float("nan")
         view_out["fps_with_fitting"] = n / (pose_cpu + fit_s) if pose_cpu + fit_s > 0 else 0.0
+        per_frame_s = pose_cpu / n + view_out["fit_ms_per_frame_long"] / 1e3
+        view_out["fps_with_fitting_long"] = 1.0 / per_frame_s if per_frame_s > 0 else 0.0
         out["views"][view] = view_out
     return out
 
 
 def run(args: argparse.Namespace) -> int:
     from clinic_app.domain.errors import ClinicError
+    from clinic_app.services.fitting import WINDOW_FRAMES
 
     data = args.data or _default_dir()
     if not (data / "single_triangulated.trc").is_file():
@@ -169,6 +198,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"{view}: {v['frames']} frames | pose {v['pose_fps']:.1f} fps (process CPU) | "
               f"fit {v['placements']['fitted']['fit_cpu_s']:.2f} s | with fitting "
               f"{v['fps_with_fitting']:.1f} fps")
+        print(f"  long recording: fit {v['fit_ms_per_frame_long']:.1f} ms/frame over "
+              f"{WINDOW_FRAMES}-frame windows; pose and fit together "
+              f"{v['fps_with_fitting_long']:.1f} fps")
         print(f"  {'placement':>13} | {'rmse':>6} {'root-al':>7} {'d.bias':>7} | x/y/z rmse")
         for name, p in v["placements"].items():
             ax = "/".join(f"{a:.3f}" for a in p["per_axis_rmse_m"])

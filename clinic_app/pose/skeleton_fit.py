@@ -75,7 +75,7 @@ class FitWeights:
     limits: float = 10.0
     proportions: float = 0.05
     proportion_sigma: float = 0.03  # how far a bone group may stray from the tables (log)
-    iterations: int = 150
+    iterations: int = 150  # L-BFGS steps after the roots' 30 (a first guess 0.3 m off needs them)
 
 
 @dataclass
@@ -185,7 +185,7 @@ def fit_skeleton(
         span = np.nanmax(ys, axis=1) - np.nanmin(ys, axis=1)
         height_px = np.where(np.isfinite(span) & (span > 1), span, np.nanmedian(span))
 
-    t = torch.float64
+    t = torch.float32  # millimetres at 10 m are well inside float32; twice as fast as float64
     K = torch.tensor([intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy], dtype=t)
     uv = torch.tensor(kp, dtype=t)
     c = torch.tensor(conf, dtype=t)
@@ -268,7 +268,7 @@ def fit_skeleton(
         X = forward()
         final = float(loss_fn())
         lens = lengths().numpy()
-    joints = X.numpy().copy()
+    joints = X.numpy().astype(np.float64)
     z = np.maximum(joints[..., 2], 0.1)
     proj = np.stack([intrinsics.fx * joints[..., 0] / z + intrinsics.cx,
                      intrinsics.fy * joints[..., 1] / z + intrinsics.cy], -1)  # fmt: skip

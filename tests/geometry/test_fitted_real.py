@@ -42,8 +42,10 @@ def test_fitted_pelvis_and_legs_beat_metric_height(figures, view):
 
 
 @pytest.mark.parametrize("view", ["cam01", "cam02"])
-def test_fitted_error_at_the_level_reached(figures, view):
+def test_fitted_error_is_below_metric_heights_at_the_level_reached(figures, view):
+    """Measured: fitted 0.133 / 0.138 m against metric-height 0.142 / 0.155 m absolute."""
     placements = figures["views"][view]["placements"]
     fitted = placements["fitted"]
-    assert fitted["rmse_m"] < 0.16 and fitted["rmse_root_aligned_m"] < 0.155
+    assert fitted["rmse_m"] < placements["metric-height"]["rmse_m"]
     assert fitted["rmse_m"] < placements["crmh-p"]["rmse_m"]
+    assert fitted["rmse_m"] < 0.145 and fitted["rmse_root_aligned_m"] < 0.15

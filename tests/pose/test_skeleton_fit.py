@@ -88,7 +88,7 @@ def test_recovers_a_known_skeleton_from_its_noisy_projection(height_m):
     assert np.abs(fit.joints_m[:, 0, 2] - truth[:, 0, 2]).mean() < 0.05
     assert np.median(fit.reprojection_px) < 5.0
     bones = np.linalg.norm(fit.joints_m[:, 1:] - fit.joints_m[:, list(FIT_PARENTS[1:])], axis=-1)
-    assert np.ptp(bones, axis=0).max() < 1e-9  # constant over the frames
+    assert np.ptp(bones, axis=0).max() < 1e-5  # constant over the frames (float32)
     true_bones = proportions_for(height_m).per_joint()[1:]
     long = [FIT_JOINTS.index(n) - 1 for n in ("left_knee", "left_ankle", "neck", "left_elbow",
                                                "left_wrist")]  # fmt: skip
@@ -96,7 +96,7 @@ def test_recovers_a_known_skeleton_from_its_noisy_projection(height_m):
     # short bones (heel 3-4 cm, face) are a few pixels long: within 20 %
     assert np.allclose(bones[0], true_bones, rtol=0.2), bones[0] / true_bones
     for j, group in BONE_GROUP.items():
-        assert bones[0, j - 1] == pytest.approx(fit.lengths_m[group])
+        assert bones[0, j - 1] == pytest.approx(fit.lengths_m[group], rel=1e-5)
 
 
 def test_the_backend_body_decides_which_way_a_limb_points_in_depth():
