@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from clinic_app.cli._db import open_db
+from clinic_app.cli._db import open_db, record_id
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -14,7 +14,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="compare a recording's 3D skeletons (each placement's newest run) with a reference "
         "(TRC or Kinect v2 CSV): RMSE, root-aligned, depth bias, per joint and depth range",
     )
-    parser.add_argument("recording_id", type=int)
+    parser.add_argument("recording_id", type=record_id)
     parser.add_argument("--reference", type=Path, required=True, metavar="FILE",
                         help="a Pose2Sim/OpenSim TRC (BODY_25B) or a Kinect v2 CSV")
     parser.add_argument("--calibration", type=Path, metavar="TOML",
@@ -28,6 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "cross-correlation)")
     parser.add_argument("--json", type=Path, metavar="FILE", help="also write the figures as JSON")
     parser.add_argument("--pdf", type=Path, metavar="FILE", help="also write a validation PDF")
+    parser.add_argument("--overwrite", action="store_true", help="replace existing output files")
     parser.set_defaults(handler=_validate)
 
 
@@ -37,13 +38,20 @@ def _validate(args: argparse.Namespace) -> int:
 
     from clinic_app.domain.errors import InvalidInput
     from clinic_app.io.atomic import atomic_write
+    from clinic_app.services.outputs import checked_output
     from clinic_app.services.validation import load_reference, validate_recording
 
     if args.calibration is not None and not args.camera:
         raise InvalidInput("With --calibration, name the recording's camera (--camera cam_01).")
+    db = open_db(args)
+    outputs = {}
+    for key, example in (("json", "validation.json"), ("pdf", "validation.pdf")):
+        if getattr(args, key) is not None:  # checked before any work, never the database
+            outputs[key] = checked_output(db, getattr(args, key), overwrite=args.overwrite,
+                                          what="the validation output", example=example)
     ref = load_reference(args.reference, calibration=args.calibration, camera=args.camera,
                          trc_axes=args.trc_axes)
-    report = validate_recording(open_db(args), args.recording_id, ref, offset_s=args.offset)
+    report = validate_recording(db, args.recording_id, ref, offset_s=args.offset)
 
     def m(v: float | None) -> str:
         return "     -" if v is None or not math.isfinite(v) else f"{v:6.3f}"
@@ -63,13 +71,13 @@ def _validate(args: argparse.Namespace) -> int:
                 print(f"{'':>13} {label:>17} {r.n_frames:6d} {m(r.rmse_m)} "
                       f"{m(r.rmse_root_aligned_m):>7} {m(r.depth_bias_m):>7}")
     print("Dice: not measured (the reference carries no person masks)")
-    if args.json is not None:
-        with atomic_write(args.json, "w") as fh:
+    if "json" in outputs:
+        with atomic_write(outputs["json"], "w") as fh:
             json.dump(report.as_dict(), fh, indent=2)
-        print(f"figures written to {args.json}")
-    if args.pdf is not None:
+        print(f"figures written to {outputs['json']}")
+    if "pdf" in outputs:
         from clinic_app.reports.validation_pdf import write_validation_pdf
 
-        write_validation_pdf(report, args.pdf)
-        print(f"validation report written to {args.pdf}")
+        write_validation_pdf(report, outputs["pdf"])
+        print(f"validation report written to {outputs['pdf']}")
     return 0
