@@ -49,10 +49,17 @@ def test_fitted_run_is_derived_from_a_kept_metric_height_run(database):
     assert again.id == fitted.id
 
 
-def test_fitted_needs_the_cameras_intrinsics(database):
+def test_only_a_finished_run_with_people_is_fitted(database):
+    from clinic_app.services.fitting import fit_run
+
     session = add_session(database)
     rec = records.import_recording(database, session, shared_file("pose2sim/single_cam01.mp4"),
                                    camera_name="phone")  # fmt: skip
-    with pytest.raises(InvalidInput, match="Fitted placement needs the camera's intrinsics"):
-        process_recording(database, rec.id, placement="fitted", options=options(max_frames=5))
-    assert RunRepository(database).runs_for_recording(rec.id) == []
+    runs = RunRepository(database)
+    run = runs.create_run(rec.id, "blazepose", "1", PlacementMethod.METRIC_HEIGHT, {})
+    with pytest.raises(InvalidInput, match=f"Run {run.id} is pending; finish it"):
+        fit_run(database, run.id)
+    runs.set_status(run.id, RunStatus.DONE)
+    with pytest.raises(InvalidInput, match=f"Run {run.id} holds no person to fit"):
+        fit_run(database, run.id)
+    assert len(runs.runs_for_recording(rec.id)) == 1  # nothing derived
