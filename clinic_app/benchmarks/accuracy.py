@@ -214,6 +214,9 @@ def run(args: argparse.Namespace) -> int:
                      for m in PLACEMENTS]  # fmt: skip
             print(f"    {j:>14}: " + " | ".join(cells))
     if args.json is not None:
-        args.json.write_text(json.dumps(figures, indent=2), encoding="utf-8")
+        from clinic_app.io.atomic import atomic_write
+
+        with atomic_write(args.json, "w") as fh:
+            json.dump(figures, fh, indent=2)
         print(f"figures written to {args.json}")
     return 0

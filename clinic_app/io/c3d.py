@@ -8,6 +8,7 @@ residual -1 there.
 from __future__ import annotations
 
 import os
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -107,7 +108,7 @@ def write_c3d(
     """Write (N, M, 3) points in metres to a C3D file (millimetres inside; whole or nothing)."""
     import ezc3d
 
-    from clinic_app.io.atomic import atomic_path
+    from clinic_app.io.atomic import atomic_write
 
     pts = np.asarray(points_m, dtype=np.float64)
     if pts.ndim != 3 or pts.shape[1] != len(markers) or pts.shape[2] != 3 or not len(pts):
@@ -127,11 +128,9 @@ def write_c3d(
     c3d["data"]["meta_points"] = {"residuals": residuals,
                                   "camera_masks": np.zeros((7, len(markers), len(pts)), bool)}
     target = Path(path)
-    with atomic_path(target) as tmp:
-        named = tmp.with_name(tmp.name + ".c3d")  # ezc3d adds .c3d to any other name
-        try:
-            c3d.write(str(named))
-            os.replace(named, tmp)
-        finally:
-            named.unlink(missing_ok=True)
+    with tempfile.TemporaryDirectory() as scratch_dir:
+        scratch = Path(scratch_dir) / "points.c3d"  # ezc3d adds .c3d to any other name
+        c3d.write(str(scratch))
+        with atomic_write(target, "wb") as fh:
+            fh.write(scratch.read_bytes())
     return target
