@@ -108,6 +108,10 @@ def _process(args: argparse.Namespace) -> int:
         print_table([to_jsonable(r) for r in runs], COLUMNS, HEADERS)
     for note in camera_notes(runs):  # on stderr beside --json, which stays parseable
         print(note, file=sys.stderr if args.json else sys.stdout)
+    for run in runs:
+        warning = processing.nobody_found_warning(db, run)
+        if warning:
+            print(f"Warning: {warning}", file=sys.stderr)
     for line in failures:
         print(f"Error: {line}", file=sys.stderr)
     return 1 if failures else 0

@@ -12,11 +12,11 @@ import datetime as dt
 from collections.abc import Mapping
 from typing import Any
 
-from sqlalchemy import or_, select, update
+from sqlalchemy import func, or_, select, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from clinic_app.domain.errors import DuplicateError, NotFound
+from clinic_app.domain.errors import DuplicateError, InvalidInput, NotFound
 from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.patients import HeightRecord, Patient
 from clinic_app.domain.sessions import Camera, CameraIntrinsics, SessionRecording, TherapySession
@@ -64,9 +64,23 @@ def insert_patient(s: Session, **values: Any) -> Patient:
 
 
 def update_patient(s: Session, code: str, changes: Mapping[str, Any]) -> tuple[Patient, Patient]:
-    """(before, after) of a patient changed in place."""
+    """(before, after) of a patient changed in place.
+
+    A role change is refused while the person takes part in sessions in the other role (a
+    child of sessions cannot become a therapist, nor the reverse): those sessions would then
+    name a therapist as the child, and every measure and report of them would be wrong.
+    """
     row = patient_row(s, code)
     before = convert.patient(row)
+    new_role = changes.get("role")
+    if new_role is not None and new_role != row.role:
+        column = m.SessionRow.child_id if row.role == "child" else m.SessionRow.therapist_id
+        count = s.scalar(select(func.count()).select_from(m.SessionRow).where(column == row.id))
+        if count:
+            raise InvalidInput(
+                f"{row.code} takes part in {count} session(s) as the {row.role}; their role "
+                f"cannot become {new_role} while those sessions exist. If the role was entered "
+                "wrongly, register the person again under a new code with the right role.")
     for key, value in changes.items():
         setattr(row, key, value)
     row.updated_at = m.utcnow()

@@ -32,6 +32,7 @@ from clinic_app.pose.filtering import FilterParams
 from clinic_app.pose.roles import RoleParams
 from clinic_app.pose.tracking import TrackerParams
 from clinic_app.services.pipeline import Pipeline, RunContext
+from clinic_app.services.run_lock import processing_lock
 
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
@@ -202,13 +203,10 @@ def process_recording(
     Raises Cancelled after marking the run cancelled when `task` is cancelled; RecordingError
     (its sentence also stored as the run's error) for a missing, changed, corrupt, truncated or
     unsupported video, with the chunks committed before it kept; ModelFilesMissing before any
-    run is created. `timings` (if given) receives seconds per stage (see STAGES).
+    run is created. `timings` (if given) receives seconds per stage (see STAGES). A second
+    processing of the same recording while one runs is refused (services.run_lock), and
+    options out of range are refused before any run is created.
     """
-    from clinic_app.persistence.repositories import RunRepository
-    from clinic_app.pose.factory import create_estimator
-    from clinic_app.pose.video import FrameSource
-    from clinic_app.services import records
-
     opts = dataclasses.replace(options or ProcessingOptions.from_settings(), backend=backend)
     if placement is not None:
         try:
@@ -220,8 +218,24 @@ def process_recording(
         raise InvalidInput("A chunk must hold at least one frame.")
     if not opts.swap_window_s > 0:
         raise InvalidInput("The left/right swap window must be longer than 0 seconds.")
-    if opts.max_frames is not None and opts.max_frames < 1:
+    if opts.max_frames is not None and not 1 <= opts.max_frames <= 2**31 - 1:
         raise InvalidInput("The number of frames to process must be at least 1.")
+    if opts.max_long_side is not None and not 160 <= opts.max_long_side <= 16384:
+        raise InvalidInput("The processing size (long side) must be 160 to 16384 pixels, or 0 "
+                           "for full resolution.")
+    with processing_lock(db, int(recording_id)):
+        return _process_locked(db, recording_id, opts, task, chunk_frames, timings, again)
+
+
+def _process_locked(db: Database, recording_id: int, opts: ProcessingOptions,
+                    task: TaskContext | None, chunk_frames: int,
+                    timings: dict[str, float] | None, again: bool) -> ProcessingRun:
+    """process_recording once the options are checked and the recording's lock is held."""
+    from clinic_app.persistence.repositories import RunRepository
+    from clinic_app.pose.factory import create_estimator
+    from clinic_app.pose.video import FrameSource
+    from clinic_app.services import records
+
     timings = timings if timings is not None else {}
     recording = records.get_recording(db, recording_id)
     session = records.get_session(db, recording.session_id)
@@ -381,3 +395,18 @@ def process_session(
             if failed:
                 out.append(failed[-1])
     return out
+
+
+def nobody_found_warning(db: Database, run: ProcessingRun) -> str | None:
+    """A sentence when a finished run found no person in any frame (a black, tiny or empty
+    video): "done" alone would read as success."""
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    if run.id is None or run.status is not RunStatus.DONE:
+        return None
+    tracks = SkeletonRepository(db).tracks(run.id)
+    if any(t.frames_valid > 0 for t in tracks):
+        return None
+    return (f"nobody was found in recording {run.recording_id} (run {run.id}, "
+            f"{run.frames_done} frames): check that the video shows the child and the "
+            "therapist in full and is not dark or tiny; there is nothing to measure or report.")
