@@ -50,6 +50,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_json(arch)
     arch.set_defaults(handler=_archive)
 
+    erase = psub.add_parser(
+        "erase", help="remove everything the database keeps about a person (cannot be undone)",
+        description="Heights, the sessions of a child with their recordings' runs, skeletons "
+                    "and measures, and every audit entry naming the person; one audit line "
+                    "records that an erasure happened, without the code. The video files are "
+                    "listed for you to delete.")
+    erase.add_argument("code")
+    erase.add_argument("--yes", action="store_true", help="confirm: this cannot be undone")
+    add_json(erase)
+    erase.set_defaults(handler=_erase)
+
     hist = psub.add_parser("history", help="the audit log of changes to a patient's data")
     hist.add_argument("code", nargs="?", help="one patient (default: everyone)")
     add_json(hist)
@@ -128,6 +139,29 @@ def _archive(args: argparse.Namespace) -> int:
         _print_patients(args, [p])
     else:
         print(f"{'Archived' if p.archived else 'Restored'} {p.code}.")
+    return 0
+
+
+def _erase(args: argparse.Namespace) -> int:
+    from clinic_app.cli._output import print_json
+    from clinic_app.domain.errors import InvalidInput
+    from clinic_app.services import records
+
+    db = open_db(args)
+    patient = records.get_patient(db, args.code)  # NotFound for a mistyped code
+    if not args.yes:
+        raise InvalidInput(f"Erasing removes everything the database keeps about {patient.code} "
+                           "and cannot be undone (back up first: clinic-app db backup FILE); "
+                           "add --yes to confirm.")
+    done = records.erase_patient(db, patient.code)
+    if args.json:
+        print_json(done)
+        return 0
+    print(f"Erased {patient.code}: {done['heights']} height(s), {done['sessions']} session(s), "
+          f"{done['recordings']} recording(s) with {done['runs']} run(s), "
+          f"{done['audit_entries']} audit entries.")
+    for path in done["video_files"]:
+        print(f"  the video {path} is still on disk: delete it if it is no longer needed")
     return 0
 
 

@@ -26,6 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     ls = ssub.add_parser("list", help="sessions by date")
     ls.add_argument("--child", metavar="CODE", help="only this child's")
+    ls.add_argument("--all", action="store_true", help="include archived children's sessions")
     add_json(ls)
     ls.set_defaults(handler=_list)
 
@@ -77,7 +78,7 @@ def _list(args: argparse.Namespace) -> int:
     from clinic_app.services import records
 
     db = open_db(args)
-    _print(args, db, records.list_sessions(db, args.child))
+    _print(args, db, records.list_sessions(db, args.child, include_archived=args.all))
     return 0
 
 

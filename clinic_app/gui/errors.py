@@ -117,10 +117,10 @@ def install_excepthooks(log_file: Path | None = None) -> None:
     """Log every uncaught exception (main thread or worker) and show it on the main thread."""
     global _notifier
     if log_file is not None:
-        log_file.parent.mkdir(parents=True, exist_ok=True)
-        handler = logging.FileHandler(log_file, encoding="utf-8")
-        handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
-        logging.getLogger().addHandler(handler)
+        from clinic_app.io.private import private_log_handler
+
+        # 0600 in a 0700 folder: a traceback may name a file of a child's session
+        logging.getLogger().addHandler(private_log_handler(log_file))
         _LOG_FILE[:] = [log_file]
     _notifier = _Notifier()
     _notifier.raised.connect(lambda exc: show_error(QApplication.activeWindow(), exc))

@@ -55,6 +55,12 @@ def patient_code_exists(s: Session, code: str) -> bool:
     return s.scalar(select(m.PatientRow.id).where(m.PatientRow.code == code)) is not None
 
 
+def code_twin(s: Session, code: str) -> str | None:
+    """The stored code equal to `code` ignoring letter case, if any."""
+    return s.scalar(select(m.PatientRow.code)
+                    .where(func.upper(m.PatientRow.code) == code.upper()).limit(1))
+
+
 def insert_patient(s: Session, **values: Any) -> Patient:
     now = m.utcnow()
     row = m.PatientRow(created_at=now, updated_at=now, **values)
@@ -179,10 +185,14 @@ def insert_session(s: Session, **values: Any) -> TherapySession:
     return convert.session(row)
 
 
-def list_sessions(s: Session, child_id: int | None) -> list[TherapySession]:
+def list_sessions(s: Session, child_id: int | None, *,
+                  include_archived: bool = True) -> list[TherapySession]:
     stmt = select(m.SessionRow).order_by(m.SessionRow.session_date, m.SessionRow.id)
     if child_id is not None:
         stmt = stmt.where(m.SessionRow.child_id == child_id)
+    if not include_archived:
+        stmt = stmt.join(m.PatientRow, m.PatientRow.id == m.SessionRow.child_id).where(
+            m.PatientRow.archived.is_(False))
     return [convert.session(r) for r in s.scalars(stmt)]
 
 

@@ -10,6 +10,10 @@ from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.patients import HeightSource, Role, Sex, check_height_m
 
 _CODE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,31}$")
+#: A new code: capital letters and digits in groups joined by dashes, 1 to 16 characters.
+_NEW_CODE = re.compile(r"^[A-Z0-9]+(-[A-Z0-9]+)*$")
+#: Six or more letters in a row read as a word (a name, a surname), not as a pseudonym.
+_WORDLIKE = re.compile(r"[A-Z]{6,}")
 _YEAR_MONTH = re.compile(r"^(\d{4})-(\d{2})$")
 
 
@@ -20,6 +24,24 @@ def code(value: Any) -> str:
         raise InvalidInput(
             f"The patient code {text!r} is not valid: use 1 to 32 letters, digits, '-', '_' or "
             "'.', starting with a letter or digit (a pseudonym such as C017, never a name)."
+        )
+    return text
+
+
+def new_code(value: Any) -> str:
+    """A code for a new patient: the documented pseudonym pattern, so no name gets in.
+
+    Capital letters A-Z and digits, in groups joined by single dashes, 1 to 16 characters
+    (C017, T-PJ, DEMO-C01), and no run of six or more letters (MARIASILVA is a name). Names
+    are typed in mixed case with dots or spaces (Maria.Silva, JoaoPereira2019): refused.
+    Codes stored before this rule still open with `code` (lookups stay as lenient as before).
+    """
+    text = str(value or "").strip()
+    if len(text) > 16 or not _NEW_CODE.match(text) or _WORDLIKE.search(text):
+        raise InvalidInput(
+            f"The patient code {text[:40]!r} is not a pseudonym this clinic accepts: use 1 to 16 "
+            "capital letters and digits, in groups joined by dashes, with no word or name in "
+            "it (for example C017 or T-PJ)."
         )
     return text
 

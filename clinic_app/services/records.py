@@ -74,8 +74,13 @@ def register_patient(
     sex: str | None = None,
     notes: str = "",
 ) -> Patient:
-    """A new child or therapist, known by a pseudonymous code (DuplicateError if taken)."""
-    clean_code = v.code(code)
+    """A new child or therapist, known by a pseudonymous code (DuplicateError if taken).
+
+    The code must follow the pseudonym pattern (_validate.new_code) and differ from every
+    stored code in more than letter case (c017 beside C017 would be two children's records
+    that a therapist reads as one).
+    """
+    clean_code = v.new_code(code)
     sex_value = v.sex(sex)
     values: dict[str, Any] = {
         "code": clean_code,
@@ -86,9 +91,10 @@ def register_patient(
         "archived": False,
     }
     with db.session() as s:
-        if records.patient_code_exists(s, clean_code):
+        twin = records.code_twin(s, clean_code)
+        if twin is not None:
             raise DuplicateError(
-                f"A patient with code {clean_code!r} already exists; choose another code "
+                f"A patient with code {twin!r} already exists; choose another code "
                 "or use the existing record."
             )
         patient = records.insert_patient(s, **values)
@@ -115,6 +121,21 @@ def update_patient(db: Database, code: str, /, **changes: Any) -> Patient:
     if "notes" in changes:
         clean["notes"] = v.text(changes["notes"], "notes", NOTES_MAX)
     return _change_patient(db, code, clean, "update")
+
+
+def erase_patient(db: Database, code: str) -> dict[str, Any]:
+    """Erase every row about a patient, in one transaction (persistence.erasure).
+
+    Returns the counts removed and the video files of the erased sessions, which the
+    database never owned: the caller tells the user to delete them.
+    """
+    from clinic_app.persistence.erasure import erase_patient as erase
+    from clinic_app.persistence.erasure import wipe_freed_pages
+
+    with db.session() as s:
+        done = erase(s, v.code(code))
+    wipe_freed_pages(db)
+    return done
 
 
 def archive_patient(db: Database, code: str, archived: bool = True) -> Patient:
@@ -166,6 +187,9 @@ def add_height(
     src = v.height_source(source)
     with db.session() as s:
         patient = records.get_patient(s, str(code).strip())
+        if patient.archived:
+            raise InvalidInput(f"{patient.code} is archived; restore them first (clinic-app "
+                               f"patients archive {patient.code} --restore) to add a height.")
         _not_before_birth(patient, day, "measurement date")
         rec = records.insert_height(s, patient.id, day, h, src.value)  # type: ignore[arg-type]
         audit.record(s, entity="height", entity_id=rec.id, action="create",
@@ -274,11 +298,14 @@ def create_session(
         return session
 
 
-def list_sessions(db: Database, child_code: str | None = None) -> list[TherapySession]:
-    """Sessions by date; only one child's where `child_code` is given."""
+def list_sessions(db: Database, child_code: str | None = None, *,
+                  include_archived: bool = False) -> list[TherapySession]:
+    """Sessions by date; only one child's where `child_code` is given (asked for by name, so
+    shown even if archived); otherwise archived children's sessions only when asked."""
     with db.session(write=False) as s:
         child_id = records.get_patient(s, str(child_code).strip()).id if child_code else None
-        return records.list_sessions(s, child_id)
+        return records.list_sessions(s, child_id,
+                                     include_archived=include_archived or child_id is not None)
 
 
 def get_session(db: Database, session_id: int) -> TherapySession:
