@@ -16,6 +16,7 @@ import argparse
 import contextlib
 import hashlib
 import io
+import os
 import random
 import sqlite3
 import tempfile
@@ -152,8 +153,12 @@ def build_clinic(folder: Path) -> tuple[Path, dict[str, str]]:
     existing = write_text(folder / "existing.csv", "kept\n")
     text = write_text(folder / "notes.txt", "not a calibration, not a database\n")
     (folder / "out").mkdir()
+    # a pipe stands for a device: never the machine's own /dev/null, which code without the
+    # output check would replace with a regular file (as root)
+    pipe = folder / "a_pipe"
+    os.mkfifo(pipe)
     paths = {"@db": str(db_file), "@wal": str(db_file) + "-wal", "@shm": str(db_file) + "-shm",
-             "@video": str(video), "@folder": str(folder), "@devnull": "/dev/null",
+             "@video": str(video), "@folder": str(folder), "@devnull": str(pipe),
              "@missing_folder": str(folder / "nowhere" / "x.csv"), "@existing": str(existing),
              "@new": str(folder / "out" / "new.csv"), "@new_pdf": str(folder / "out" / "r.pdf"),
              "@longname": str(folder / ("n" * 300 + ".csv")), "@text": str(text),

@@ -40,8 +40,8 @@ def new_code(value: Any) -> str:
     if len(text) > 16 or not _NEW_CODE.match(text) or _WORDLIKE.search(text):
         raise InvalidInput(
             f"The patient code {text[:40]!r} is not a pseudonym this clinic accepts: use 1 to 16 "
-            "capital letters and digits, in groups joined by dashes, with no word or name in "
-            "it (for example C017 or T-PJ)."
+            "capital letters and digits, in groups joined by dashes (for example C017 or "
+            "T-PJ): a pseudonym, never a name."
         )
     return text
 

@@ -28,7 +28,7 @@ def cli(tmp_path, capsys):
                                   "C 017", "C_017", "C017-", "C--17", "C" * 17, "Ana"])
 def test_name_like_codes_are_refused(cli, code):
     status, _, err = cli("patients", "add", code, "--role", "child")
-    assert status == 2 and "not a pseudonym" in err, err
+    assert status == 2 and "never a name" in err, err
     assert json.loads(cli("patients", "list", "--json", "--all")[1]) == []
 
 

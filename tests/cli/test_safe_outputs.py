@@ -96,9 +96,11 @@ def test_no_writer_replaces_the_database_its_journal_or_a_recording(clinic, tmp_
 
 
 def test_folders_devices_and_missing_folders_are_refused_with_a_sentence(clinic, tmp_path):
+    pipe = tmp_path / "a_pipe"  # a pipe, not the machine's /dev/null: a regression must not
+    os.mkfifo(pipe)             # replace a device everyone uses with a regular file
     cases = {
         tmp_path: "is a folder",
-        Path(os.devnull): "not a file",
+        pipe: "not a file",
         tmp_path / "nowhere" / "x.csv": "does not exist",
         tmp_path / ("n" * 300 + ".csv"): "too long",
     }
