@@ -20,7 +20,7 @@ Cues, strongest first (each decision is a `RoleDecision`: role, cue, confidence 
 5. **registered**: only the child registered for the session: the main long track is the
    child, every other participant is "other".
 6. **geometry**: where stature cannot tell and both heights are on record, the heights are
-   tried both ways round on the two main tracks; each person is placed (with the run's own
+   tried both ways round on the two main tracks whose skeletons are read often enough; each person is placed (with the run's own
    placer) and clinic_app.geometry.floor scores it: the spread of the camera-to-floor
    distances the feet give under one shared floor pitch, plus how far the placed statures are
    from the records. The lower cost by a clear margin over enough shared frames wins.
@@ -442,8 +442,11 @@ class RoleAssigner:
                                      f"{self.evidence[main].seen} frames, the most")
             free.remove(main)
             child_free = False
-        if child_free and therapist_free and len(free) >= 2:
-            decided = self._geometry(free[0], free[1])
+        # Only skeletons read often enough (hips and shoulders seen) take part: a landmark fit
+        # on someone mostly out of view places a body anywhere.
+        readable = [t for t in free if len(self.evidence[t].sizes) >= self.params.min_size_frames]
+        if child_free and therapist_free and len(readable) >= 2:
+            decided = self._geometry(readable[0], readable[1])
             if decided is not None:
                 out.update(decided)
                 rest_cue = RoleCue.GEOMETRY
