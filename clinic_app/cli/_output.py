@@ -34,6 +34,17 @@ def print_json(value: Any, out: TextIO | None = None) -> None:
     out.write("\n")
 
 
+#: Control characters (C0, DEL, C1) shown as escapes in tables: a note holding ESC [2J must not
+#: clear the terminal, nor a newline break the table's rows.
+_VISIBLE = {c: f"\\x{c:02x}" for c in (*range(0x20), *range(0x7f, 0xa0))} | {
+    0x0a: "\\n", 0x09: "\\t", 0x0d: "\\r"}
+
+
+def visible(text: str) -> str:
+    """`text` with every control character written as an escape (\\n, \\x1b)."""
+    return text.translate(_VISIBLE)
+
+
 def _cell(value: Any) -> str:
     value = to_jsonable(value)
     if value is None:
@@ -42,7 +53,7 @@ def _cell(value: Any) -> str:
         return f"{value:.3f}".rstrip("0").rstrip(".") if abs(value) < 1e6 else f"{value:.3g}"
     if isinstance(value, bool):
         return "yes" if value else "no"
-    return str(value)
+    return visible(str(value))
 
 
 def print_table(

@@ -74,3 +74,17 @@ def test_a_video_where_nobody_is_found_ends_with_a_warning(clinic):
     assert code == 0, err
     assert json.loads(out)[0]["status"] == "done"
     assert "Warning: nobody was found in recording" in err
+
+
+def test_control_characters_in_notes_are_shown_as_escapes(clinic):
+    assert clinic("patients", "add", "C020", "--role", "child",
+                  "--notes", "line one\nline two \x1b[2J\x9b")[0] == 0
+    for argv in (("patients", "show", "C020"), ("patients", "list")):
+        code, out, err = clinic(*argv)
+        assert code == 0, err
+        assert "\x1b" not in out and "\x9b" not in out
+    _, out, _ = clinic("patients", "list")
+    if "notes" in out.splitlines()[0]:
+        assert "line one\\nline two \\x1b[2J" in out
+    shown = json.loads(clinic("patients", "show", "C020", "--json")[1])
+    assert shown["patient"]["notes"] == "line one\nline two \x1b[2J\x9b"  # stored as typed
