@@ -6,9 +6,17 @@ Per frame:
     overlapping tiles as well when someone followed was lost in the last frame or
     `tile_interval` frames have passed (each tile costs one detector run, so they come less
     often). Each detection that no followed region already covers starts a new region;
+(1b) a person lost in the last `search_frames` frames is looked for at once where they were
+    last seen (the landmark model on their last region, alternately enlarged), and comes back
+    with their own region id;
+(1c) where people are too small for the face-anchored detector (clinic_app.pose.blazepose.
+    search: the frame's size and the smallest person expected), the landmark model also
+    sweeps a grid of body-sized regions, `search_per_frame` of them per frame; a region with
+    a confident, plausible person that nobody followed covers starts a new region;
 (2) the landmark model runs on every region; a region whose pose flag falls below
-    `min_pose_score` is dropped (and a search starts), the others move to the region their
-    own landmarks 33-34 predict (mediapipe's tracking loop);
+    `min_pose_score`, or whose skeleton is not plausible as a person (search.plausible), is
+    dropped (and a search starts), the others move to the region their own landmarks 33-34
+    predict (mediapipe's tracking loop);
 (3) a younger region whose skeleton lies on an older one's is dropped (one person, two
     regions; the older keeps its id);
 (4) each person's weak-perspective camera is fitted from the 2D and 3D joints.
@@ -34,27 +42,31 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.skeleton import PersonFrame
-from clinic_app.geometry.conventions import get_convention
 from clinic_app.geometry.weak_perspective import fit_weak_perspective
 from clinic_app.pose.blazepose.detector import Detection, PoseDetector, Window
+from clinic_app.pose.blazepose.duplicates import FLIP_INDEX, is_duplicate  # noqa: F401
+from clinic_app.pose.blazepose.finding import Finder
 from clinic_app.pose.blazepose.landmarks import (
     LandmarkModel,
     LandmarkResult,
     segmentation_to_frame,
 )
 from clinic_app.pose.blazepose.roi import Region, region_from_keypoints
+from clinic_app.pose.blazepose.search import MIN_PERSON_FRACTION, plausible
 from clinic_app.pose.blazepose.tiling import TILE_FRACTION, TILE_OVERLAP, detection_windows
 from clinic_app.pose.models import WHEEL_VERSION, verify_model_files
 
-STATE_VERSION = 1
+STATE_VERSION = 2
+#: The people limit: a group of ten (a class, a family with helpers) is followed whole.
+DEFAULT_MAX_PEOPLE = 10
+#: A region that lost its person is tried once more this much larger, in the same frame.
+LOST_ENLARGE = 1.4
 
 #: A region smaller than this (px) holds no usable person; one larger than this many frame
 #: sides has lost its person (both only guard against degenerate landmark output).
 MIN_REGION_PX = 8.0
 MAX_REGION_FACTOR = 4.0
 
-#: BlazePose 33: each joint's left/right counterpart (nose and mouth centre map to themselves)
-FLIP_INDEX = get_convention("blazepose33").mirror_permutation()
 
 
 @dataclass
@@ -73,7 +85,12 @@ class BlazePoseEstimator:
     search_frames: after someone followed is lost, the full frame is searched on every frame
         for this many frames (a person briefly hidden behind another comes back at once).
     min_pose_score: pose-flag threshold below which a region counts as lost (mediapipe: 0.5).
-    max_people: at most this many regions are followed (the highest detection scores win).
+    max_people: at most this many regions are followed (the highest detection scores win);
+        the default covers a group of ten.
+    body_search: sweep the frame with the landmark model (search.py); None: where the frame
+        is too small for the detector to see its smallest expected person.
+    min_person_fraction: that smallest person's height as a share of the frame's height.
+    search_per_frame: grid regions the landmark model tries per frame while sweeping.
     with_segmentation: also return each person's silhouette (PersonFrame.segmentation, frame
         px, 0..1) from the landmark model's mask output; off by default (memory).
     """
@@ -94,7 +111,10 @@ class BlazePoseEstimator:
         tile_overlap: float = TILE_OVERLAP,
         min_detection_score: float = 0.5,
         min_pose_score: float = 0.5,
-        max_people: int = 6,
+        max_people: int = DEFAULT_MAX_PEOPLE,
+        body_search: bool | None = None,
+        min_person_fraction: float = MIN_PERSON_FRACTION,
+        search_per_frame: int = 4,
         same_person_distance: float = 0.1,
         duplicate_fraction: float = 0.5,
         refine_with_heatmap: bool = True,
@@ -123,6 +143,16 @@ class BlazePoseEstimator:
         self.tile_overlap = float(tile_overlap)
         self.min_pose_score = float(min_pose_score)
         self.max_people = int(max_people)
+        self.body_search = None if body_search is None else bool(body_search)
+        self.min_person_fraction = float(min_person_fraction)
+        if not 0.0 < self.min_person_fraction <= 1.0:
+            raise InvalidInput("The smallest expected person must be a share of the frame's "
+                               f"height between 0 and 1, not {min_person_fraction}.")
+        self.search_per_frame = max(1, int(search_per_frame))
+        self.finder = Finder(self.landmarks, search_frames=self.search_frames,
+                             search_per_frame=self.search_per_frame,
+                             min_person_fraction=self.min_person_fraction,
+                             body_search=self.body_search)
         self.with_segmentation = bool(with_segmentation)
         self.same_person_distance = float(same_person_distance)
         self.duplicate_fraction = float(duplicate_fraction)
@@ -144,6 +174,9 @@ class BlazePoseEstimator:
             "min_detection_score": self.detector.min_score,
             "min_pose_score": self.min_pose_score,
             "max_people": self.max_people,
+            "body_search": self.body_search,
+            "min_person_fraction": self.min_person_fraction,
+            "search_per_frame": self.search_per_frame,
             "same_person_distance": self.same_person_distance,
             "duplicate_fraction": self.duplicate_fraction,
             "refine_with_heatmap": self.landmarks.refine,
@@ -158,6 +191,7 @@ class BlazePoseEstimator:
         self._last_tiles: int | None = None
         self._redetect = True
         self._search_until: int | None = None
+        self.finder.reset()
         self.timings = {"detect": 0.0, "landmarks": 0.0, "postprocess": 0.0}
         self.counts = {"frames": 0, "detector_runs": 0, "landmark_runs": 0}
 
@@ -170,6 +204,7 @@ class BlazePoseEstimator:
             "last_tiles": self._last_tiles,
             "redetect": self._redetect,
             "search_until": self._search_until,
+            "finder": self.finder.get_state(),
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
@@ -185,6 +220,7 @@ class BlazePoseEstimator:
         self._redetect = bool(state["redetect"])
         until = state["search_until"]
         self._search_until = None if until is None else int(until)
+        self.finder.set_state(state["finder"])
 
     # -- per frame ---------------------------------------------------------------------------
     def _windows_for(self, width: int, height: int) -> list[Window]:
@@ -235,14 +271,45 @@ class BlazePoseEstimator:
             if len(self._followed) >= self.max_people:
                 break
             region = region_from_keypoints(det.keypoints[0], det.keypoints[1])
-            if self._followed:
-                centres = np.array([[f.region.cx, f.region.cy] for f in self._followed])
-                sizes = np.array([f.region.size for f in self._followed])
-                dist = np.hypot(*(centres - [region.cx, region.cy]).T)
-                if (dist < self.same_person_distance * np.minimum(sizes, region.size)).any():
-                    continue
+            if self._covered(region):
+                continue
             self._followed.append(_Followed(self._next_id, region))
             self._next_id += 1
+
+    def _covered(self, region: Region) -> bool:
+        """Whether a followed region is already centred on this region's person (see _add_new)."""
+        if not self._followed:
+            return False
+        centres = np.array([[f.region.cx, f.region.cy] for f in self._followed])
+        sizes = np.array([f.region.size for f in self._followed])
+        dist = np.hypot(*(centres - [region.cx, region.cy]).T)
+        return bool((dist < self.same_person_distance * np.minimum(sizes, region.size)).any())
+
+    def _person_found(self, result: LandmarkResult, width: int, height: int,
+                      min_score: float, followed: bool = False) -> bool:
+        nxt = result.next_region
+        return bool(
+            result.pose_score >= min_score
+            and np.isfinite([nxt.cx, nxt.cy, nxt.size, nxt.rotation]).all()
+            and MIN_REGION_PX <= nxt.size <= MAX_REGION_FACTOR * max(width, height)
+            and plausible(result.keypoints_2d, result.visibility * result.presence, width, height,
+                          followed=followed)
+        )
+
+    def _accept(self, result: LandmarkResult, width: int, height: int,
+                min_score: float) -> bool:
+        return (self._person_found(result, width, height, min_score)
+                and not self._covered(result.next_region))
+
+    def _take(self, region_id: int | None, region: Region, result: LandmarkResult,
+              ready: dict[int, LandmarkResult]) -> None:
+        """Follow a person the finder found (a lost one keeps their id), at once: `accept`
+        must see them as followed for the next one."""
+        if region_id is None:
+            region_id = self._next_id
+            self._next_id += 1
+        self._followed.append(_Followed(region_id, region))
+        ready[region_id] = result
 
     def estimate(self, frame_bgr: np.ndarray, frame_index: int) -> list[PersonFrame]:
         if frame_bgr.ndim != 3 or frame_bgr.shape[2] != 3 or frame_bgr.dtype != np.uint8:
@@ -255,25 +322,45 @@ class BlazePoseEstimator:
         if windows:
             self._add_new(self.detector.detect(frame_bgr, windows))
             self.counts["detector_runs"] += len(windows)
+        ready: dict[int, LandmarkResult] = {}  # this frame's landmarks, already computed
+        room = self.max_people - len(self._followed)
+        runs = self.finder.runs
+        for rid, region, result in self.finder.find(
+            frame_bgr, frame_index, room,
+            lambda r, score: self._accept(r, width, height, score),
+        ):
+            self._take(rid, region, result, ready)
+        self.counts["landmark_runs"] += self.finder.runs - runs
         t1 = time.perf_counter()
         results: list[tuple[_Followed, LandmarkResult]] = []
         kept: list[_Followed] = []
         for followed in self._followed:
-            result = self.landmarks.run(
-                frame_bgr, followed.region, with_segmentation=self.with_segmentation
-            )
-            self.counts["landmark_runs"] += 1
-            nxt = result.next_region
-            degenerate = not (
-                np.isfinite([nxt.cx, nxt.cy, nxt.size, nxt.rotation]).all()
-                and MIN_REGION_PX <= nxt.size <= MAX_REGION_FACTOR * max(width, height)
-            )
-            if result.pose_score < self.min_pose_score or degenerate:
-                # Someone followed until now is lost: look again next frame. A detection that
-                # the landmark model rejects at once was a false alarm and asks for nothing.
+            cached = ready.pop(followed.region_id, None)
+            if cached is not None and not (self.with_segmentation and cached.segmentation is None):
+                result = cached
+            else:
+                result = self.landmarks.run(
+                    frame_bgr, followed.region, with_segmentation=self.with_segmentation
+                )
+                self.counts["landmark_runs"] += 1
+            established = followed.region_id < first_new
+            if (not self._person_found(result, width, height, self.min_pose_score, established)
+                    and established):
+                # Someone followed until now slipped out of their region: look once more, in
+                # a larger region around it, before calling them lost.
+                wider = Region(followed.region.cx, followed.region.cy,
+                               followed.region.size * LOST_ENLARGE, followed.region.rotation)
+                result = self.landmarks.run(frame_bgr, wider,
+                                            with_segmentation=self.with_segmentation)
+                self.counts["landmark_runs"] += 1
+            if not self._person_found(result, width, height, self.min_pose_score, established):
+                # Someone followed until now is lost: look again next frame, where they were
+                # last seen first. A detection that the landmark model rejects at once was a
+                # false alarm and asks for nothing.
                 if followed.region_id < first_new:
                     self._redetect = True
                     self._search_until = frame_index + self.search_frames
+                    self.finder.lose(followed.region_id, followed.region, frame_index)
                 continue
             results.append((followed, result))
         t2 = time.perf_counter()
@@ -296,39 +383,20 @@ class BlazePoseEstimator:
     def _merge_duplicates(
         self, results: list[tuple[_Followed, LandmarkResult]], first_new: int
     ) -> list[tuple[_Followed, LandmarkResult]]:
-        """Drop a younger region whose skeleton lies on an older one's (one person, two regions).
-
-        With r = `same_person_distance` x the larger box side, the younger skeleton is a
-        duplicate when at least `duplicate_fraction` of its joints lie within r of the same
-        joint of the older one (left and right may be swapped), or, for a region started in
-        this frame, within r of any joint of the older one: a detection that takes one body's
-        upper half for a whole person puts most of its joints on that body. Established
-        regions are not judged by the second rule, because a person passing behind another
-        has many joints near the other's (measured on multi_cam01: the man behind the
-        woman). Real people side by side score 0.0 on both.
-        """
+        """Drop a younger region whose skeleton lies on an older one's (one person, two regions;
+        the rules in clinic_app.pose.blazepose.duplicates)."""
         if len(results) < 2:
             return results
         order = sorted(range(len(results)), key=lambda i: results[i][0].region_id)
         keep: list[int] = []
         for i in order:
-            ki = results[i][1].keypoints_2d
-            size_i = float(np.ptp(ki, axis=0).max())
             is_new = results[i][0].region_id >= first_new
-            duplicate = False
-            for j in keep:
-                kj = results[j][1].keypoints_2d
-                radius = self.same_person_distance * max(size_i, float(np.ptp(kj, axis=0).max()))
-                same = np.linalg.norm(ki - kj, axis=-1)
-                mirrored = np.linalg.norm(ki - kj[FLIP_INDEX], axis=-1)
-                if (np.minimum(same, mirrored) < radius).mean() >= self.duplicate_fraction:
-                    duplicate = True
-                elif is_new:
-                    gaps = np.linalg.norm(ki[:, None, :] - kj[None, :, :], axis=-1).min(axis=1)
-                    duplicate = bool((gaps < radius).mean() >= self.duplicate_fraction)
-                if duplicate:
-                    break
-            if not duplicate:
+            if not any(
+                is_duplicate(results[i][1], results[j][1], is_new=is_new,
+                             same_person_distance=self.same_person_distance,
+                             duplicate_fraction=self.duplicate_fraction)
+                for j in keep
+            ):
                 keep.append(i)
         return [results[i] for i in keep]
 

@@ -1,0 +1,72 @@
+"""One person followed twice: when a younger region's skeleton lies on an older one's.
+
+Each rule was measured on real video, and each keeps real people apart. With r = `same_person_distance` x the larger box side, the younger skeleton is a
+duplicate when at least `duplicate_fraction` of its joints lie within r of the same
+joint of the older one (left and right may be swapped), or, for a region started in
+this frame, within r of any joint of the older one: a detection that takes one body's
+upper half for a whole person puts most of its joints on that body. Established
+regions are not judged by the second rule, because a person passing behind another
+has many joints near the other's (measured on multi_cam01: the man behind the
+woman). Real people side by side score 0.0 on both. Whatever its age, a younger
+skeleton whose confident joints cover the same part of the image as an older one's
+(box IoU >= DUPLICATE_BOX_IOU) is a duplicate too: one region drifting over two
+people seated side by side gives a skeleton mixing both, on top of each one's own
+(MMASD sac, as); a child behind an adult is smaller than the adult, so their boxes'
+IoU stays lower (multi_cam01, the man behind the woman: 0.37).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from clinic_app.geometry.conventions import get_convention
+from clinic_app.pose.blazepose.landmarks import LandmarkResult
+
+#: BlazePose 33: each joint's left/right counterpart
+FLIP_INDEX = get_convention("blazepose33").mirror_permutation()
+#: Two skeletons over the same part of the image are one person (see the module docstring).
+DUPLICATE_BOX_IOU = 0.55
+
+
+def is_duplicate(younger: LandmarkResult, older: LandmarkResult, *, is_new: bool,
+                 same_person_distance: float, duplicate_fraction: float) -> bool:
+    """Whether `younger` (a region started in this frame when is_new) is `older`'s person."""
+    ki, kj = younger.keypoints_2d, older.keypoints_2d
+    radius = same_person_distance * max(float(np.ptp(ki, axis=0).max()),
+                                        float(np.ptp(kj, axis=0).max()))
+    same = np.linalg.norm(ki - kj, axis=-1)
+    mirrored = np.linalg.norm(ki - kj[FLIP_INDEX], axis=-1)
+    if (np.minimum(same, mirrored) < radius).mean() >= duplicate_fraction:
+        return True
+    if box_iou(confident_box(younger), confident_box(older)) >= DUPLICATE_BOX_IOU:
+        return True
+    if not is_new:
+        return False
+    gaps = np.linalg.norm(ki[:, None, :] - kj[None, :, :], axis=-1).min(axis=1)
+    return bool((gaps < radius).mean() >= duplicate_fraction) or part_of(ki, kj)
+
+
+def confident_box(result: LandmarkResult) -> np.ndarray:
+    """xyxy px of the joints the model is confident about (all joints if fewer than five)."""
+    ok = result.visibility * result.presence >= 0.5
+    pts = result.keypoints_2d[ok] if ok.sum() >= 5 else result.keypoints_2d
+    return np.concatenate([pts.min(axis=0), pts.max(axis=0)])
+
+
+def box_iou(a: np.ndarray, b: np.ndarray) -> float:
+    ix = max(0.0, min(a[2], b[2]) - max(a[0], b[0]))
+    iy = max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
+    union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - ix * iy
+    return float(ix * iy / union) if union > 0 else 0.0
+
+
+def part_of(inner: np.ndarray, outer: np.ndarray, inside: float = 0.9,
+            smaller: float = 0.7) -> bool:
+    """Whether a skeleton lies within another's box at a fraction of its size: one body's legs
+    or upper half taken for a whole person by a tile (measured on single_cam02: a whole
+    skeleton squeezed onto the man's legs). A child beside or in front of an adult is not
+    inside the adult's box, so only a region new in this frame is judged by it."""
+    lo, hi = outer.min(axis=0), outer.max(axis=0)
+    within = ((inner >= lo) & (inner <= hi)).all(axis=1).mean()
+    return bool(within >= inside
+                and np.ptp(inner, axis=0).max() < smaller * np.ptp(outer, axis=0).max())
