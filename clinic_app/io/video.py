@@ -60,3 +60,60 @@ def probe_video(path: str | os.PathLike[str]) -> VideoInfo:
     if count <= 0:
         raise RecordingError(f"{p.name} does not state how many frames it holds.")
     return VideoInfo(fps=fps, frame_count=count, width=int(width), height=int(height))
+
+
+#: A recording with fewer readable frames than this share of its stated count is refused.
+MIN_READABLE_SHARE = 0.9
+#: Containers often state a frame count one or two off the stream; tolerate that much.
+FRAME_COUNT_SLACK = 2
+
+
+def readable_frames(path: str | os.PathLike[str], budget_s: float = 2.0) -> int | None:
+    """How many frames decode from the start, counted within `budget_s` seconds of grabbing;
+    None when the budget ran out first (a long recording: processing counts them instead).
+
+    A GIF whose frames lie outside its screen (bad offsets) states 121 frames and decodes 4;
+    its first frame and even a seek to the last one look fine, so only counting tells.
+    """
+    import time
+
+    import cv2
+
+    cap = cv2.VideoCapture(str(path))
+    deadline = time.perf_counter() + budget_s
+    count = 0
+    try:
+        while cap.grab():
+            count += 1
+            if time.perf_counter() > deadline:
+                return None
+    finally:
+        cap.release()
+    return count
+
+
+def check_readable(path: str | os.PathLike[str], info: VideoInfo,
+                   budget_s: float = 2.0) -> tuple[VideoInfo, str | None]:
+    """The rule for a damaged file, applied at import: (info to store, warning or None).
+
+    Every stated frame readable (within FRAME_COUNT_SLACK): stored as is. At least
+    MIN_READABLE_SHARE of them: stored with the readable count and a warning sentence.
+    Fewer: RecordingError saying how many of how many, and nothing is stored. Where counting
+    takes longer than budget_s the file is stored as stated and processing applies the same
+    count (pose.video.FrameSource stops with the readable count at the first bad frame).
+    """
+    import dataclasses
+
+    count = readable_frames(path, budget_s)
+    if count is None or count >= info.frame_count - FRAME_COUNT_SLACK:
+        return info, None
+    name = Path(path).name
+    if count < MIN_READABLE_SHARE * info.frame_count:
+        raise RecordingError(
+            f"{name} is damaged: only {count} of its {info.frame_count} frames can be read "
+            f"(at least {MIN_READABLE_SHARE:.0%} are needed). Export or copy the recording "
+            "again from the camera; nothing was imported."
+        )
+    warning = (f"{name} is damaged: {count} of its {info.frame_count} frames can be read; "
+               f"only those {count} frames are imported.")
+    return dataclasses.replace(info, frame_count=count), warning

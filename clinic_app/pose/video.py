@@ -20,12 +20,9 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput, RecordingError
 from clinic_app.domain.sessions import VideoInfo
-from clinic_app.io.video import probe_video
+from clinic_app.io.video import FRAME_COUNT_SLACK, probe_video
 
 _END = object()
-
-#: Containers often state a frame count one or two off the stream; tolerate that much.
-FRAME_COUNT_SLACK = 2
 
 
 class FrameSource:

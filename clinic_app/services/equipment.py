@@ -7,6 +7,7 @@ the paper's model is installed as the active one by the first migration.
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 from collections.abc import Sequence
@@ -17,6 +18,8 @@ from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.sessions import Camera, CameraIntrinsics, SessionRecording
 from clinic_app.persistence import audit, records
 from clinic_app.persistence.database import Database
+
+log = logging.getLogger(__name__)
 
 CAMERA_NAME_MAX = 100
 
@@ -31,15 +34,20 @@ def import_recording(
     """Register a video file of a session (its fps, frames, size and sha256, read from the file).
 
     The camera is looked up by name and created (with the video's image size) if new.
+    A damaged file follows io.video.check_readable: refused (RecordingError saying how many of
+    how many frames can be read) below 90 % readable, else imported with its readable frames
+    and a logged warning.
     RecordingError for a missing, unreadable or non-video file, DuplicateError for a file whose
     content was imported before; in both cases nothing is stored.
     """
-    from clinic_app.io.video import probe_video, sha256_of
+    from clinic_app.io.video import check_readable, probe_video, sha256_of
 
     with db.session(write=False) as s:
         records.get_session(s, int(session_id))  # NotFound before reading a large file
     file = Path(path).expanduser()
-    info = probe_video(file)
+    info, warning = check_readable(file, probe_video(file))
+    if warning is not None:
+        log.warning(warning)
     digest = sha256_of(file)
     if camera_name is not None:
         camera_name = _camera_name(camera_name)
