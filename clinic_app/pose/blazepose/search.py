@@ -52,6 +52,14 @@ MIN_SKELETON_PX = 12.0
 MIN_INSIDE_SHARE = 0.6
 CONFIDENT = 0.5
 TORSO = (11, 12, 23, 24)
+#: The landmark model's own mean joint confidence (visibility x presence) to start a person,
+#: and to keep following one. Measured on the labelled MMASD clips: skeletons on people 0.86-
+#: 0.96 (median; 10th percentile 0.73-0.94, a helper mostly hidden by a table 0.78), on the
+#: toy robot, furniture and between people 0.72 (10th percentile 0.43). At 0.75 the seated
+#: woman of sac (dark clothes, 0.70-0.75) was no longer found; 0.7 keeps her and leaves one
+#: skeleton of more than half a second on the toy robot of bs.
+MIN_NEW_CONFIDENCE = 0.7
+MIN_FOLLOWED_CONFIDENCE = 0.5
 #: Widest body (width over height of its confident joints in the image) taken for one person. Measured on
 #: the labelled clips: skeletons on a person 0.3-1.9 (99th percentile; seated cross-legged,
 #: arms out), skeletons stretched over two or three seated people about 2.3-3.9.
@@ -96,10 +104,13 @@ def plausible(keypoints: np.ndarray, confidence: np.ndarray, width: int, height:
               followed: bool = False) -> bool:
     """Whether a skeleton (33 joints, frame px, confidence 0..1) can be a person in this frame.
 
-    A new person needs three of the four torso joints; someone already followed keeps being
-    followed on two (the hips hidden behind a table or a board)."""
+    A new person needs three of the four torso joints and a mean joint confidence of
+    MIN_NEW_CONFIDENCE; someone already followed keeps being followed on two torso joints
+    (the hips hidden behind a table or a board) and MIN_FOLLOWED_CONFIDENCE."""
     ok = confidence >= CONFIDENT
     if ok.sum() < 5 or not ok[list(TORSO)].sum() >= (2 if followed else 3):
+        return False
+    if float(np.mean(confidence)) < (MIN_FOLLOWED_CONFIDENCE if followed else MIN_NEW_CONFIDENCE):
         return False
     pts = keypoints[ok]
     extent = float(np.ptp(pts, axis=0).max())

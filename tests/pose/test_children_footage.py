@@ -1,0 +1,89 @@
+"""Children on real therapy footage: the labelled MMASD clips processed by the real model.
+
+Each clip goes through the whole service (import, BlazePose, tracking, roles, placement, a
+real SQLite file migrated by Alembic) as `clinic-app bench children` runs it, and the stored
+tracks are scored against the by-eye labels (tests/data/people_labels.json). The levels are
+those measured (`clinic-app bench children`, see LEVELS), a little below, so that a
+regression fails; where a target of the issue is not reached the level says so.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from clinic_app.benchmarks.children import process_clip
+from clinic_app.benchmarks.labels import SHARED_DATA, clip_by_name
+from clinic_app.benchmarks.people_score import ClipScore, score_clip
+
+pytestmark = pytest.mark.slow
+
+#: clip -> (child found at least, therapist found at least, phantom tracks at most,
+#: duplicate person-frames at most). Measured (`clinic-app bench children`): as 93.4 % /
+#: 62.0 % / 0 / 20 (the therapist's legs are behind the table and the robot); bs 100 / 100 /
+#: 1 / 2 (a skeleton on the toy robot on the mat); ce 1.3 % / - / 0 / 0 (the child, partly
+#: hidden by the kneeling adult, is not found); mfs 92.3 / 100 / 0 / 0; ms 98.9 / 87.9 / 0 /
+#: 0; sac 91.4 / 84.1 / 0 / 20 (three people seated side by side); sq 97.4 / 100 / 0 / 0.
+#: The adult kneeling in the foreground of ce is labelled partial (not scored as found).
+LEVELS: dict[str, tuple[float, float | None, int, int]] = {
+    "as": (0.90, 0.58, 0, 24),
+    "bs": (0.97, 0.97, 1, 4),
+    "ce": (0.0, None, 0, 2),
+    "mfs": (0.89, 0.97, 0, 2),
+    "ms": (0.95, 0.84, 0, 2),
+    "sac": (0.87, 0.80, 0, 26),
+    "sq": (0.94, 0.97, 0, 2),
+}
+
+
+@pytest.fixture(scope="module")
+def scores() -> dict[str, ClipScore]:
+    if not SHARED_DATA.is_dir():
+        pytest.skip(f"the shared reference data is not at {SHARED_DATA}")
+    out = {}
+    for name in (*LEVELS, "single_cam02"):
+        clip = clip_by_name(name)
+        tracks, _fps, frames = process_clip(clip)
+        out[name] = score_clip(clip, tracks, frames=frames)
+    return out
+
+
+@pytest.mark.parametrize("name", list(LEVELS))
+def test_child_and_therapist_found_at_the_measured_levels(scores, name) -> None:
+    clip, s = clip_by_name(name), scores[name]
+    child, therapist, _, _ = LEVELS[name]
+    found = s.share(clip, "child")
+    assert found is not None and found >= child, f"{name}: child found in {found:.1%}"
+    if therapist is not None:
+        got = s.share(clip, "therapist")
+        assert got is not None and got >= therapist, f"{name}: therapist found in {got:.1%}"
+
+
+def test_the_child_is_found_in_90_percent_of_the_frames_in_six_of_seven_clips(scores) -> None:
+    reached = [n for n in LEVELS if (scores[n].share(clip_by_name(n), "child") or 0) >= 0.9]
+    assert len(reached) >= 6, reached  # measured: all but ce (1.3 %)
+
+
+@pytest.mark.parametrize("name", list(LEVELS))
+def test_no_phantom_and_few_duplicates(scores, name) -> None:
+    _, _, phantoms, duplicates = LEVELS[name]
+    s = scores[name]
+    assert len(s.phantom_tracks) <= phantoms, f"{name}: phantom tracks {s.phantom_tracks}"
+    assert s.duplicate_frames <= duplicates, f"{name}: {s.duplicate_frames} duplicate frames"
+
+
+def test_phantom_free_and_duplicate_free_where_measured_so(scores) -> None:
+    """The robot, furniture and screens give no track of half a second in six of the seven
+    clips (bs: one on the toy robot), and in four of them nobody is found twice."""
+    phantom_free = [n for n in LEVELS if not scores[n].phantom_tracks]
+    assert len(phantom_free) >= 6, phantom_free
+    duplicate_free = {n for n in LEVELS if scores[n].duplicate_frames == 0}
+    assert {"ce", "mfs", "ms", "sq"} <= duplicate_free, duplicate_free
+
+
+def test_the_bystander_at_the_back_is_found(scores) -> None:
+    """Pose2Sim single_cam02: the woman at the back right (about 140 px tall at 640 px) is
+    followed through most of the clip, besides the man in every frame."""
+    s = scores["single_cam02"]
+    assert s.found["man"] >= 97
+    assert s.found["bystander"] >= 60, s.found
+    assert not s.phantom_tracks and s.duplicate_frames == 0
