@@ -98,11 +98,12 @@ class MainWindow(QMainWindow):
     # --- wiring -----------------------------------------------------------------------------
     def processing_options(self) -> dict[str, Any]:
         s = self.settings
-        opts: dict[str, Any] = {"placement": s.default_placement}
+        opts: dict[str, Any] = {"placement": s.default_placement,
+                                "estimator": {"max_people": s.max_people}}
         if s.max_long_side_px:
             opts["max_long_side"] = s.max_long_side_px
         if s.model_dir:
-            opts["estimator"] = {"models_dir": s.model_dir}
+            opts["estimator"]["models_dir"] = s.model_dir
         opts.update(self.extra_processing_options)
         return opts
 

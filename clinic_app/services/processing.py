@@ -87,7 +87,8 @@ class ProcessingOptions:
 
     @classmethod
     def from_settings(cls, **changes: Any) -> ProcessingOptions:
-        """The clinic's saved choices (suit colour, placement, processing size), then `changes`.
+        """The clinic's saved choices (suit colour, placement, processing size, people limit),
+        then `changes`.
 
         A field given by name in `changes` (even as None) wins over the settings.
         """
@@ -99,6 +100,7 @@ class ProcessingOptions:
             "max_long_side": st.max_long_side_px or None,
             "roles": RoleParams(suit_hsv_low=_triple(st.suit.hsv_low),
                                 suit_hsv_high=_triple(st.suit.hsv_high)),
+            "estimator": {"max_people": st.max_people},
         }
         return cls(**(base | changes))
 

@@ -35,6 +35,10 @@ DEFAULT_SUIT_HSV_HIGH = (130, 255, 200)
 _OLD_DEFAULT_SUIT = ([90, 140, 0], [150, 255, 174])
 
 
+#: The most people a recording may ask to follow (each costs one landmark run per frame).
+MAX_PEOPLE_LIMIT = 30
+
+
 @dataclass(frozen=True)
 class SuitColour:
     """The HSV box (OpenCV ranges: H 0..180, S and V 0..255) that marks the therapist's suit."""
@@ -65,6 +69,8 @@ class AppSettings:
     default_placement: PlacementMethod = PlacementMethod.CRMH_P
     camera_name: str = ""
     max_long_side_px: int = 0  # 0 -> process at full resolution
+    #: at most this many people followed in a recording (a group of ten by default)
+    max_people: int = 10
     recent_import_dir: str = ""
     #: where the GUI runs processing: "process" (a child process, the window never waits for
     #: the model) or "thread" (a worker thread in the application's own process)
@@ -74,6 +80,9 @@ class AppSettings:
         if self.processing_runner not in ("process", "thread"):
             raise InvalidInput("Processing runs in a 'process' or a 'thread'; the settings file "
                                f"says {self.processing_runner!r}.")
+        if not 1 <= self.max_people <= MAX_PEOPLE_LIMIT:
+            raise InvalidInput(f"The people limit must be 1 to {MAX_PEOPLE_LIMIT}, not "
+                               f"{self.max_people}.")
         if self.max_long_side_px < 0 or 0 < self.max_long_side_px < 160:
             raise InvalidInput(
                 "The processing size must be 0 (full resolution) or at least 160 pixels."
@@ -155,7 +164,7 @@ def _triple(values: Any) -> tuple[int, int, int]:
 #: The plain fields of AppSettings and the JSON type each must have in the file.
 _PLAIN_TYPES: dict[str, type] = {"database_url": str, "model_dir": str, "camera_name": str,
                                  "recent_import_dir": str, "processing_runner": str,
-                                 "max_long_side_px": int}
+                                 "max_long_side_px": int, "max_people": int}
 
 
 def _check_types(kwargs: dict[str, Any]) -> None:
