@@ -1,0 +1,89 @@
+"""Finding small people: when the body search runs, its grid, what counts as a person, resume."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from clinic_app.domain.errors import ModelFilesMissing
+from clinic_app.pose.blazepose.search import body_search_regions, needs_body_search, plausible
+from clinic_app.pose.factory import create_estimator
+from clinic_app.pose.video import FrameSource
+from tests.conftest import shared_file
+
+
+def _stick_figure(cx: float, top: float, height: float) -> np.ndarray:
+    """33 BlazePose joints of an upright person `height` px tall (arms down), frame px."""
+    kp = np.zeros((33, 2))
+    h = height
+    kp[0:11] = [cx, top + 0.06 * h]  # the face
+    kp[11], kp[12] = [cx + 0.12 * h, top + 0.18 * h], [cx - 0.12 * h, top + 0.18 * h]
+    kp[13], kp[14] = [cx + 0.15 * h, top + 0.35 * h], [cx - 0.15 * h, top + 0.35 * h]
+    kp[15:23:2] = [cx + 0.16 * h, top + 0.5 * h]
+    kp[16:23:2] = [cx - 0.16 * h, top + 0.5 * h]
+    kp[23], kp[24] = [cx + 0.08 * h, top + 0.52 * h], [cx - 0.08 * h, top + 0.52 * h]
+    kp[25], kp[26] = [cx + 0.08 * h, top + 0.75 * h], [cx - 0.08 * h, top + 0.75 * h]
+    kp[27:33:2] = [cx + 0.08 * h, top + h]
+    kp[28:33:2] = [cx - 0.08 * h, top + h]
+    return kp
+
+
+def test_the_body_search_runs_only_where_people_are_too_small_for_the_detector() -> None:
+    assert needs_body_search(200, 115)  # MMASD
+    assert not needs_body_search(360, 640)  # bench pose's 640 px clip
+    assert not needs_body_search(1920, 1080) and not needs_body_search(640, 480)
+    grid = body_search_regions(200, 115)
+    sizes = sorted({round(r.size) for r in grid})
+    assert sizes[0] <= 0.5 * 115 * 1.25 + 1 and sizes[-1] >= 115
+    assert 30 <= len(grid) <= 80  # a sweep of a few seconds' frames at most
+    centres = np.array([[r.cx, r.cy] for r in grid])
+    assert centres[:, 0].min() < 40 and centres[:, 0].max() > 160  # both sides covered
+
+
+def test_what_counts_as_a_person() -> None:
+    conf = np.full(33, 0.9)
+    person = _stick_figure(100, 20, 80)
+    assert plausible(person, conf, 200, 115)
+    assert not plausible(_stick_figure(100, 20, 8), conf, 200, 115)  # a head-sized skeleton
+    assert not plausible(_stick_figure(100, -100, 120), conf, 200, 115)  # above the frame
+    assert not plausible(person, np.full(33, 0.6), 200, 115)  # the model unsure of it
+    assert plausible(person, np.full(33, 0.6), 200, 115, followed=True)  # followed: kept
+    wide = _stick_figure(200, 20, 80)
+    wide[:, 0] = 200 + (wide[:, 0] - 200) * 9  # stretched over people seated side by side
+    assert not plausible(wide, conf, 400, 115)
+    hips_hidden = conf.copy()
+    hips_hidden[[23, 24, 25, 26, 27, 28, 29, 30, 31, 32]] = 0.0
+    assert not plausible(person, hips_hidden, 200, 115)  # someone new needs three torso joints
+    hips_hidden[:23] = 1.0
+    assert plausible(person, hips_hidden, 200, 115, followed=True)  # behind a table: kept
+
+
+def test_a_run_on_a_small_clip_resumes_bit_for_bit_with_its_search_state(tmp_path) -> None:
+    """MMASD as: the sweep's position and the lost people are part of the saved state."""
+    path = shared_file("mmasd/as_40533_D8_001_i.gif")
+    try:
+        full, first = create_estimator("blazepose"), create_estimator("blazepose")
+    except ModelFilesMissing as exc:
+        pytest.skip(f"BlazePose model files not installed: {exc.user_message}")
+    out_full, out_resumed = [], []
+    with FrameSource(path) as source:
+        for index, frame in source:
+            if index >= 60:
+                break
+            out_full.append(full.estimate(frame, index))
+            if index < 30:
+                first.estimate(frame, index)
+                if index == 29:
+                    state = json.loads(json.dumps(first.get_state()))
+                    assert state["finder"]["cursor"] > 0
+                    resumed = create_estimator("blazepose")
+                    resumed.set_state(state)
+            else:
+                out_resumed.append(resumed.estimate(frame, index))
+    for a, b in zip(out_full[30:], out_resumed, strict=True):
+        assert [p.region_id for p in a] == [p.region_id for p in b]
+        for pa, pb in zip(a, b, strict=True):
+            assert np.array_equal(pa.keypoints_2d, pb.keypoints_2d)
+    assert sum(len(a) for a in out_resumed) >= 40
