@@ -66,9 +66,12 @@ def probe_video(path: str | os.PathLike[str]) -> VideoInfo:
 MIN_READABLE_SHARE = 0.9
 #: Containers often state a frame count one or two off the stream; tolerate that much.
 FRAME_COUNT_SLACK = 2
+#: Seconds import spends counting a recording's frames (GIFs and short clips are counted
+#: whole; a longer file is left to processing).
+COUNT_BUDGET_S = 2.0
 
 
-def readable_frames(path: str | os.PathLike[str], budget_s: float = 2.0) -> int | None:
+def readable_frames(path: str | os.PathLike[str], budget_s: float | None = None) -> int | None:
     """How many frames decode from the start, counted within `budget_s` seconds of grabbing;
     None when the budget ran out first (a long recording: processing counts them instead).
 
@@ -80,7 +83,7 @@ def readable_frames(path: str | os.PathLike[str], budget_s: float = 2.0) -> int 
     import cv2
 
     cap = cv2.VideoCapture(str(path))
-    deadline = time.perf_counter() + budget_s
+    deadline = time.perf_counter() + (COUNT_BUDGET_S if budget_s is None else budget_s)
     count = 0
     try:
         while cap.grab():
@@ -93,13 +96,13 @@ def readable_frames(path: str | os.PathLike[str], budget_s: float = 2.0) -> int 
 
 
 def check_readable(path: str | os.PathLike[str], info: VideoInfo,
-                   budget_s: float = 2.0) -> tuple[VideoInfo, str | None]:
+                   budget_s: float | None = None) -> tuple[VideoInfo, str | None]:
     """The rule for a damaged file, applied at import: (info to store, warning or None).
 
     Every stated frame readable (within FRAME_COUNT_SLACK): stored as is. At least
     MIN_READABLE_SHARE of them: stored with the readable count and a warning sentence.
     Fewer: RecordingError saying how many of how many, and nothing is stored. Where counting
-    takes longer than budget_s the file is stored as stated and processing applies the same
+    takes longer than budget_s (COUNT_BUDGET_S) the file is stored as stated and processing applies the same
     count (pose.video.FrameSource stops with the readable count at the first bad frame).
     """
     import dataclasses

@@ -59,7 +59,7 @@ def test_a_file_mostly_readable_is_imported_with_its_readable_frames_and_a_warni
     """The rule's other side: 115 of 121 readable (95 %) imports 115 frames and warns. The
     count is the one thing replaced here; the file, the probe and the database are real."""
     path = shared_file("mmasd/as_40533_D8_001_i.gif")
-    monkeypatch.setattr(io_video, "readable_frames", lambda _path, budget_s=2.0: 115)
+    monkeypatch.setattr(io_video, "readable_frames", lambda _path, budget_s=None: 115)
     with caplog.at_level(logging.WARNING):
         rec = records.import_recording(database, _session(database), path)
     assert rec.frame_count == 115

@@ -291,8 +291,11 @@ def test_partly_hidden_man_is_still_followed():
                     for p in people
                 )
     estimator.close()
-    # measured 67 of 80 (56 without the every-frame search after a loss)
-    assert found >= 60, f"the man was found in {found} of 80 frames behind the board"
+    # measured 67 of 80 (56 without the every-frame search after a loss); 52-53 since a new
+    # person needs three torso joints and a mean joint confidence of 0.7 (search.plausible),
+    # which a man hidden from the hips down does not have once lost: the price of no
+    # phantom people on the therapy clips (tests/pose/test_children_footage.py)
+    assert found >= 50, f"the man was found in {found} of 80 frames behind the board"
 
 
 def test_second_view_man_found_and_placed_up_to_left_right_labels():

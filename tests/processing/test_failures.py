@@ -63,7 +63,18 @@ def _assert_untouched(database, done) -> None:
             np.testing.assert_array_equal(after[key][name], arrays[key][name])
 
 
-def test_truncated_video_fails_the_run_with_one_sentence(database, done_run, tmp_path) -> None:
+def _too_long_to_count_at_import(monkeypatch) -> None:
+    """Import counts a file's frames for COUNT_BUDGET_S seconds and refuses one under 90 %
+    readable (tests/io/test_damaged_recording.py); a longer recording is left to processing.
+    With no time to count, these short damaged files stand for such long ones."""
+    from clinic_app.io import video as io_video
+
+    monkeypatch.setattr(io_video, "COUNT_BUDGET_S", 0.0)
+
+
+def test_truncated_video_fails_the_run_with_one_sentence(database, done_run, tmp_path,
+                                                          monkeypatch) -> None:
+    _too_long_to_count_at_import(monkeypatch)
     rec = add_recording(database, add_session(database), _truncated_avi(tmp_path))
     with pytest.raises(RecordingError) as info:
         process_recording(database, rec.id, options=options(swap_window_s=1.0), chunk_frames=30)
@@ -92,7 +103,8 @@ def test_text_file_renamed_mp4_fails_the_run_cleanly(database, done_run, tmp_pat
     _assert_untouched(database, done_run)
 
 
-def test_a_session_goes_on_past_a_bad_recording(database, tmp_path) -> None:
+def test_a_session_goes_on_past_a_bad_recording(database, tmp_path, monkeypatch) -> None:
+    _too_long_to_count_at_import(monkeypatch)
     sid = add_session(database)
     bad = add_recording(database, sid, _truncated_avi(tmp_path, frames=20))
     good = add_recording(database, sid, shared_file(VIDEO))
