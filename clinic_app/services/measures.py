@@ -226,6 +226,9 @@ def child_measures(db: Database, child_code: str, date_from: dt.date | None = No
             f"{date_to.isoformat()}; swap them."
         )
     child = records.get_patient(db, child_code)
+    if child.role.value != "child":
+        raise InvalidInput(f"{child.code} is a {child.role.value}: measures and reports follow a "
+                           "child; give the code of a child of the sessions.")
     sessions = [s for s in records.list_sessions(db, child.code)
                 if (date_from is None or s.session_date >= date_from)
                 and (date_to is None or s.session_date <= date_to)]

@@ -88,3 +88,10 @@ def test_control_characters_in_notes_are_shown_as_escapes(clinic):
         assert "line one\\nline two \\x1b[2J" in out
     shown = json.loads(clinic("patients", "show", "C020", "--json")[1])
     assert shown["patient"]["notes"] == "line one\nline two \x1b[2J\x9b"  # stored as typed
+
+
+def test_measures_and_reports_of_a_therapist_say_who_they_follow(clinic, tmp_path):
+    for argv in (("metrics", "--child", "T01"), ("report", "T01", "-o", str(tmp_path / "r.pdf"))):
+        code, _, err = clinic(*argv)
+        assert code == 2 and "T01 is a therapist" in err, err
+    assert not (tmp_path / "r.pdf").exists()
