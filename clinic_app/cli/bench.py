@@ -6,7 +6,8 @@ import argparse
 import importlib
 
 #: name -> module under clinic_app.benchmarks
-BENCHMARKS = ("storage", "placement", "accuracy", "pose", "children", "metrics", "report", "gui",
+BENCHMARKS = ("storage", "placement", "accuracy", "pose", "stages", "children", "metrics", "report",
+              "gui",
               "calibration", "robustness")
 
 

@@ -1,7 +1,7 @@
-"""Per-stage timings of the bundled BlazePose backend on a real clip (prints figures only).
+"""`clinic-app bench stages`: per-stage timings of the bundled BlazePose backend on a real clip.
 
-    .venv/bin/python bench/blazepose_stages.py [--clip PATH] [--long-side 640] [--frames 100]
-        [--detect-interval 10] [--no-tiles] [--threads 2]
+    clinic-app bench stages [--clip PATH] [--long-side 640] [--frames 100]
+        [--detect-interval 10] [--no-tiles] [--threads 2] [--repeat 50]
 
 Default clip: ../shared/data/pose2sim/multi_cam01.mp4 (the man and a woman in front, plus a
 small bystander at the back that only the tiles find). Figures: wall-clock ms per frame for
@@ -24,19 +24,19 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import sys
 import time
 import warnings
 from pathlib import Path
+from typing import Any
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from clinic_app.benchmarks.pose import DEFAULT_VIDEO
+
+DESCRIPTION = "stages: BlazePose's detector and landmark model per call and per frame"
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--clip", type=Path,
-                        default=REPO.parent / "shared" / "data" / "pose2sim" / "multi_cam01.mp4")
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--clip", type=Path, default=DEFAULT_VIDEO,
+                        help=f"the recording to time (default {DEFAULT_VIDEO})")
     parser.add_argument("--long-side", type=int, default=640)
     parser.add_argument("--frames", type=int, default=100)
     parser.add_argument("--detect-interval", type=int, default=10)
@@ -44,13 +44,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--repeat", type=int, default=50,
                         help="repetitions of the per-call timing on the first frame")
-    args = parser.parse_args(argv)
-    warnings.simplefilter("ignore")
 
+
+def run(args: argparse.Namespace) -> int:
+    from clinic_app.domain.errors import RecordingError
     from clinic_app.pose.factory import create_estimator
+
+    if not Path(args.clip).is_file():
+        raise RecordingError(f"The clip {args.clip} was not found; pass one with --clip PATH.")
+    warnings.simplefilter("ignore")
     from clinic_app.pose.video import FrameSource
 
-    estimator = create_estimator(
+    estimator: Any = create_estimator(  # BlazePose: its detector, landmarks and counts
         "blazepose", detect_interval=args.detect_interval, tiles=not args.no_tiles,
         num_threads=args.threads,
     )
@@ -125,7 +130,3 @@ def _per_call(estimator, frame, repeat: int) -> None:
             times.append(1000 * (time.perf_counter() - t0))
         print(f"{label} ms/call    min {min(times):.2f}  median {statistics.median(times):.2f}"
               f"  ({repeat} calls, input preparation included)")
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
