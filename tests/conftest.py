@@ -104,3 +104,16 @@ def database(tmp_path: Path, request: pytest.FixtureRequest):
         yield db
     finally:
         db.dispose()
+
+
+@pytest.fixture
+def saved_settings(tmp_path):
+    """Settings naming a database and a model folder of their own (no --db anywhere)."""
+    models = tmp_path / "models"
+    models.mkdir()
+    from clinic_app.services import settings as st
+
+    settings = st.AppSettings(database_url=str(tmp_path / "elsewhere" / "clinic.sqlite3"),
+                              model_dir=str(models))
+    st.save_settings(settings)
+    return settings

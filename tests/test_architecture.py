@@ -6,6 +6,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import REPO_ROOT
 
 #: Modules that `clinic-app --help` must not load (seconds to import, or a GUI/GPU stack).
@@ -75,3 +77,36 @@ def test_every_file_the_application_writes_goes_through_the_atomic_helper():
             if pattern.search(line):
                 offenders.append(f"{rel}:{n}: {line.strip()}")
     assert not offenders, "write files with clinic_app.io.atomic:\n" + "\n".join(offenders)
+
+
+@pytest.mark.parametrize(("module", "line", "contract"), [
+    ("clinic_app/gui/app.py", "from clinic_app.persistence import records",
+     "The GUI and the command line reach the database only through the services"),
+    ("clinic_app/cli/patients.py", "import clinic_app.persistence.repositories",
+     "The GUI and the command line reach the database only through the services"),
+    ("clinic_app/persistence/migrate.py", "from clinic_app.persistence.database import Database",
+     "Migrations know engines, not the Database that runs them (no import circle)"),
+    ("clinic_app/services/clinic.py", "import PySide6.QtCore", "Only clinic_app.gui imports Qt"),
+    ("clinic_app/domain/patients.py", "from clinic_app.services import records",
+     "The domain imports nothing of ours"),
+])
+def test_a_forbidden_import_breaks_its_contract(tmp_path, module, line, contract):
+    """The contracts can fail: a copy of the package with one forbidden import added."""
+    import os
+    import shutil
+
+    shutil.copytree(REPO_ROOT / "clinic_app", tmp_path / "clinic_app",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(REPO_ROOT / "pyproject.toml", tmp_path / "pyproject.toml")
+    target = tmp_path / module
+    target.write_text(target.read_text(encoding="utf-8") + f"\n{line}  # noqa\n", encoding="utf-8")
+    env = dict(os.environ, PYTHONPATH=str(tmp_path))  # the copy shadows the installed package
+    probe = ("import sys\nfrom importlib import import_module\n"
+             "assert import_module('clinic_app').__file__.startswith(sys.argv[1])\n"
+             "from importlinter.cli import lint_imports\n"
+             "sys.exit(lint_imports(config_filename='pyproject.toml', no_cache=True, no_logo=True))\n")
+    result = subprocess.run([sys.executable, "-c", probe, str(tmp_path)], cwd=tmp_path, env=env,
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 1, result.stdout + result.stderr
+    broken = [ln for ln in result.stdout.splitlines() if ln.endswith("BROKEN")]
+    assert broken == [f"{contract} BROKEN"], result.stdout

@@ -1,4 +1,5 @@
-"""Opening the clinic database for a command: --db, else CLINIC_DB_URL, else the default file."""
+"""Opening the clinic for a command: --db, else the settings' database, else CLINIC_DB_URL,
+else the default file (services.clinic says the order, the same for the GUI)."""
 
 from __future__ import annotations
 
@@ -6,14 +7,20 @@ import argparse
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from clinic_app.persistence.database import Database
+    from clinic_app.services.clinic import Clinic, Database
+
+
+def open_clinic(args: argparse.Namespace, *, upgrade: bool = True) -> Clinic:
+    """The clinic of this command: the saved settings, the database the global --db names (or
+    the settings'), the bundled pose backends. Upgraded to head unless told not to."""
+    from clinic_app.services.clinic import Clinic
+
+    return Clinic.open(getattr(args, "db", None), upgrade=upgrade)
 
 
 def open_db(args: argparse.Namespace, *, upgrade: bool = True) -> Database:
-    """The database named by the global --db option (upgraded to head unless told not to)."""
-    from clinic_app.persistence.database import open_database
-
-    return open_database(getattr(args, "db", None), upgrade=upgrade)
+    """The clinic's database, for commands that need nothing else of it."""
+    return open_clinic(args, upgrade=upgrade).db
 
 
 def record_id(text: str) -> int:

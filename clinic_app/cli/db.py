@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from clinic_app.cli._db import add_json, open_db
+from clinic_app.cli._db import add_json, open_clinic, open_db
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -44,21 +44,19 @@ def _report(args: argparse.Namespace, data: dict, text: str) -> int:
 
 
 def _upgrade(args: argparse.Namespace) -> int:
-    from clinic_app.persistence import migrate
+    from clinic_app.services import maintenance
 
     db = open_db(args, upgrade=False)
-    before = migrate.current_revisions(db)
-    migrate.upgrade(db)
-    after = migrate.current_revisions(db)
+    before, after = maintenance.upgrade(db)
     text = (f"Database at schema {after[0]} (was {before[0] if before else 'empty'})."
             if before != after else f"Database already at schema {after[0]}.")
     return _report(args, {"url": db.display_url, "before": list(before), "after": list(after)}, text)
 
 
 def _backup(args: argparse.Namespace) -> int:
-    from clinic_app.persistence.backup import backup_database
+    from clinic_app.services import maintenance
 
-    dest = backup_database(open_db(args), args.path, overwrite=args.overwrite)
+    dest = maintenance.backup(open_db(args), args.path, overwrite=args.overwrite)
     size = dest.stat().st_size
     return _report(args, {"backup": str(dest), "bytes": size},
                    f"Backed up to {dest} ({size / 1e6:.1f} MB).")
@@ -66,15 +64,16 @@ def _backup(args: argparse.Namespace) -> int:
 
 def _restore(args: argparse.Namespace) -> int:
     from clinic_app.domain.errors import InvalidInput
-    from clinic_app.persistence.backup import check_backup, restore_database
-    from clinic_app.persistence.database import default_db_url, open_database
+    from clinic_app.services import maintenance
+    from clinic_app.services.clinic import database_url
+    from clinic_app.services.settings import load_settings
 
-    check_backup(args.path)  # a bad backup is refused before asking for anything
+    maintenance.check_backup(args.path)  # a bad backup is refused before asking for anything
     if not args.yes:
         raise InvalidInput("Restoring replaces everything in the database; add --yes to confirm "
                            "(a copy of the current contents is kept beside it).")
-    target, safety = restore_database(args.path, args.db or default_db_url())
-    open_database(target).dispose()  # upgrades a backup from an older clinic_app
+    # the database these settings open (as every other command does), not only --db
+    target, safety = maintenance.restore(args.path, database_url(args.db, load_settings()))
     undo = (f" The previous contents are kept in {safety}; to undo, run: clinic-app db "
             f"restore {safety} --yes" if safety else "")
     return _report(args, {"restored": str(target), "from": str(args.path),
@@ -83,13 +82,11 @@ def _restore(args: argparse.Namespace) -> int:
 
 
 def _info(args: argparse.Namespace) -> int:
-    from clinic_app.persistence import migrate
+    from clinic_app.services import maintenance
 
-    db = open_db(args, upgrade=False)
-    current = migrate.current_revisions(db)
-    head = migrate.head_revision()
-    data = {"url": db.display_url, "dialect": db.engine.dialect.name, "revision": list(current),
-            "head": head, "up_to_date": list(current) == [head]}
+    data = maintenance.info(open_clinic(args, upgrade=False))
+    current, head = data["revision"], data["head"]
     text = (f"database: {data['url']}\nschema:   {current[0] if current else 'empty'}"
-            f"{'' if data['up_to_date'] else f' (this version expects {head}: run clinic-app db upgrade)'}")
+            f"{'' if data['up_to_date'] else f' (this version expects {head}: run clinic-app db upgrade)'}"
+            f"\nmodels:   {data['model_dir']}")
     return _report(args, data, text)

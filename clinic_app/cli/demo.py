@@ -56,14 +56,13 @@ def _has_screen() -> bool:
 
 
 def run(args: argparse.Namespace) -> int:
+    from clinic_app.cli._db import open_clinic
     from clinic_app.domain.errors import DuplicateError, NotFound, RecordingError
     from clinic_app.domain.ids import stored_id
     from clinic_app.domain.patients import Role
     from clinic_app.domain.task import TaskContext
     from clinic_app.io.video import sha256_of
-    from clinic_app.persistence.database import open_database
     from clinic_app.services import records
-    from clinic_app.services.processing import process_recording
     from clinic_app.services.reports import export_report
 
     video = args.video or DEFAULT_VIDEO
@@ -71,7 +70,8 @@ def run(args: argparse.Namespace) -> int:
         raise RecordingError(
             f"The demo recording {video} was not found; pass one with --video PATH."
         )
-    db = open_database(args.db)
+    clinic = open_clinic(args)
+    db = clinic.db
     print(f"Clinic database: {db.url}")
     today = dt.date.today()
     for code, role, height in (
@@ -107,8 +107,7 @@ def run(args: argparse.Namespace) -> int:
             last[0] = pct
             print(f"\r  processing {pct:3d}%  {message}", end="", file=sys.stderr, flush=True)
 
-    run_ = process_recording(db, stored_id(recording.id, "recording"),
-                             task=TaskContext(on_progress=show))
+    run_ = clinic.process(stored_id(recording.id, "recording"), task=TaskContext(on_progress=show))
     print(file=sys.stderr)
     print(f"Run {run_.id}: {run_.status.value}, {run_.frames_done} frames, "
           f"{(run_.fps_measured or 0):.1f} fps, placement {run_.placement.value}")
@@ -153,11 +152,10 @@ def _roles_as_in_review(db, run):
     """Mark the nearer main person as the child where no cue decided the roles."""
     import numpy as np
 
-    from clinic_app.persistence.repositories import SkeletonRepository
+    from clinic_app.services import runs
     from clinic_app.services.replacement import set_roles_and_replace
 
-    skeletons = SkeletonRepository(db)
-    tracks = skeletons.tracks(run.id)
+    tracks = runs.tracks(db, run.id)
     if {t.manual_role or t.role for t in tracks} >= {"child", "therapist"}:
         return run
     main = sorted(tracks, key=lambda t: -t.frames_valid)[:2]
@@ -166,7 +164,7 @@ def _roles_as_in_review(db, run):
         return run
 
     def depth(track_id: int) -> float:
-        series = skeletons.load_series(run.id, track_id)
+        series = runs.load_series(db, run.id, track_id)
         z = series.joints_3d[series.valid][..., 2]
         return float(np.nanmedian(z)) if z.size else float("inf")
 

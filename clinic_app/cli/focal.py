@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from clinic_app.cli._db import add_json, open_db
+from clinic_app.cli._db import add_json, open_clinic, open_db
 
 COLUMNS = ["id", "name", "camera_id", "slope", "intercept", "r2", "sample_count", "fit_method",
            "active"]
@@ -36,7 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     der = fsub.add_parser("derive", help="the model a camera's intrinsics imply (stored, active)")
     der.add_argument("camera", help="camera name or id")
-    der.add_argument("--backend", default="blazepose", help="pose backend (default blazepose)")
+    der.add_argument("--backend", default=None,
+                     help="pose backend (default: the settings', blazepose)")
     der.add_argument("--inactive", action="store_true", help="store it without activating it")
     add_json(der)
     der.set_defaults(handler=_derive)
@@ -91,7 +92,9 @@ def _activate(args: argparse.Namespace) -> int:
 def _derive(args: argparse.Namespace) -> int:
     from clinic_app.services import focal
 
-    model = focal.derive_focal_model(open_db(args), args.camera, backend=args.backend,
+    clinic = open_clinic(args)
+    descriptor = clinic.backends[args.backend or clinic.settings.backend]
+    model = focal.derive_focal_model(clinic.db, args.camera, backend=descriptor,
                                      activate=not args.inactive)
     if args.json:
         _print_models(args, [model])

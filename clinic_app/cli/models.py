@@ -17,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     install.add_argument("--wheel", type=Path, metavar="PATH",
                          help="a mediapipe-0.10.14 wheel already on this computer")
     install.add_argument("--dir", type=Path, metavar="FOLDER",
-                         help="install into this folder instead of the default models folder")
+                         help="install into this folder instead of the settings' model folder")
     install.set_defaults(handler=_install)
     check = models_sub.add_parser("check", help="say whether each model file is present and intact")
     check.add_argument("--dir", type=Path, metavar="FOLDER", help="check this folder instead")
@@ -25,10 +25,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     check.set_defaults(handler=_check)
 
 
+def _folder() -> Path:
+    """The model folder the settings name (the same one processing and the GUI use)."""
+    from clinic_app.services.clinic import model_folder
+    from clinic_app.services.settings import load_settings
+
+    return model_folder(load_settings())
+
+
 def _install(args: argparse.Namespace) -> int:
     from clinic_app.pose.models import install_model_files
 
-    installed = install_model_files(wheel=args.wheel, directory=args.dir)
+    installed = install_model_files(wheel=args.wheel, directory=args.dir or _folder())
     for name, path in installed.items():
         print(f"installed {name} -> {path}")
     return 0
@@ -36,9 +44,9 @@ def _install(args: argparse.Namespace) -> int:
 
 def _check(args: argparse.Namespace) -> int:
     from clinic_app.cli._output import print_json, print_table
-    from clinic_app.pose.models import INSTALL_COMMAND, check_model_files, models_dir
+    from clinic_app.pose.models import INSTALL_COMMAND, check_model_files
 
-    folder = args.dir or models_dir()
+    folder = args.dir or _folder()
     states = check_model_files(folder)
     if args.json:
         print_json({"folder": str(folder), "files": states})

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from clinic_app.cli._db import add_json, open_db, record_id
+from clinic_app.cli._db import add_json, open_clinic, record_id
 from clinic_app.domain.processing import PlacementMethod
 
 COLUMNS = ["id", "recording_id", "status", "placement", "frames_done", "fps_measured", "error"]
@@ -22,8 +22,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     target.add_argument("recording_id", type=record_id, nargs="?", help="the recording to process")
     target.add_argument("--session", type=record_id, metavar="ID", help="every recording of a session")
     parser.add_argument("--placement", choices=[m.value for m in PlacementMethod],
-                        help="how people are placed in 3D (default crmh-p)")
-    parser.add_argument("--backend", default="blazepose", help="pose backend (default blazepose)")
+                        help="how people are placed in 3D (default: the settings', crmh-p)")
+    parser.add_argument("--backend", default=None,
+                        help="pose backend (default: the settings', blazepose)")
     parser.add_argument("--focal-model", choices=["auto", "paper"], default=None,
                         help="crmh-p's camera model: auto (the camera's calibration, else its "
                         "self-calibration from the people, else a default camera; the default) "
@@ -79,29 +80,26 @@ def _process(args: argparse.Namespace) -> int:
     from clinic_app.domain.task import TaskContext
     from clinic_app.services import processing
 
-    db = open_db(args)
+    clinic = open_clinic(args)
     changes: dict = {"max_frames": args.max_frames, "focal_model": args.focal_model}
-    if args.swap_window is not None:
-        changes["swap_window_s"] = args.swap_window
+    for name, value in (("placement", args.placement), ("backend", args.backend),
+                        ("swap_window_s", args.swap_window), ("chunk_frames", args.chunk_frames)):
+        if value is not None:
+            changes[name] = value
     if args.max_long_side is not None:
         changes["max_long_side"] = args.max_long_side or None
-    opts = processing.ProcessingOptions.from_settings(**changes)
     if args.no_filter:
-        opts.filter = None
-    kwargs = {"placement": args.placement, "backend": args.backend, "options": opts,
-              "again": args.again}
-    if args.chunk_frames is not None:
-        kwargs["chunk_frames"] = args.chunk_frames
+        changes["filter"] = None
+    opts = clinic.options(**changes)
     task = TaskContext(on_progress=_progress(args.quiet or args.json))
     failures: list[str] = []
     if args.session is not None:
-        runs = processing.process_session(
-            db, args.session, task=task,
+        runs = clinic.process_session(
+            args.session, opts, task=task, again=args.again,
             on_failure=lambda rid, exc: failures.append(f"recording {rid}: {exc.user_message}"),
-            **kwargs,
         )
     else:
-        runs = [processing.process_recording(db, args.recording_id, task=task, **kwargs)]
+        runs = [clinic.process(args.recording_id, opts, task=task, again=args.again)]
     if args.json:
         print_json(runs)
     else:
@@ -109,7 +107,7 @@ def _process(args: argparse.Namespace) -> int:
     for note in camera_notes(runs):  # on stderr beside --json, which stays parseable
         print(note, file=sys.stderr if args.json else sys.stdout)
     for run in runs:
-        warning = processing.nobody_found_warning(db, run)
+        warning = processing.nobody_found_warning(clinic.db, run)
         if warning:
             print(f"Warning: {warning}", file=sys.stderr)
     for line in failures:

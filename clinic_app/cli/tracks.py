@@ -64,22 +64,20 @@ def _print(args: argparse.Namespace, tracks: list) -> None:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from clinic_app.persistence.skeletons import SkeletonRepository
+    from clinic_app.services import runs
 
     run_id = _number(args.run_id, "run id", "see `clinic-app process` or `recordings list`")
-    _print(args, SkeletonRepository(open_db(args)).tracks(run_id))
+    _print(args, runs.tracks(open_db(args), run_id))
     return 0
 
 
 def _set_role(args: argparse.Namespace) -> int:
-    from clinic_app.persistence.skeletons import SkeletonRepository
+    from clinic_app.services import runs
 
     run_id = _number(args.run_id, "run id", "see `clinic-app process` or `recordings list`")
     track_id = _number(args.track_id, "track id", f"see `clinic-app tracks list {run_id}`")
     role = None if args.role == "auto" else args.role
-    repo = SkeletonRepository(open_db(args))
-    repo.tracks(run_id)  # "There is no processing run N" before "run N has no track M"
-    track = repo.set_manual_role(run_id, track_id, role)
+    track = runs.set_manual_role(open_db(args), run_id, track_id, role)
     new_run = None if args.no_replace else _replace(args, run_id)
     if args.json:
         from clinic_app.cli._output import print_json, to_jsonable
@@ -100,11 +98,11 @@ def _replace(args: argparse.Namespace, run_id: int) -> int | None:
     import sys
 
     from clinic_app.domain.processing import RunStatus
-    from clinic_app.persistence.runs import RunRepository
+    from clinic_app.services import runs
     from clinic_app.services.replacement import replace_with_roles
 
     db = open_db(args)
-    if RunRepository(db).get_run(run_id).status is not RunStatus.DONE:
+    if runs.get_run(db, run_id).status is not RunStatus.DONE:
         print(f"Run {run_id} is not finished; the role is used when it is resumed.",
               file=sys.stderr)
         return None

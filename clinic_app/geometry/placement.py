@@ -46,6 +46,7 @@ import numpy as np
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.patients import check_height_m
+from clinic_app.domain.placement import PlacementSpec
 from clinic_app.domain.processing import PlacementMethod
 from clinic_app.domain.sessions import CameraIntrinsics
 from clinic_app.domain.skeleton import PersonFrame
@@ -441,3 +442,11 @@ def make_placer(
         raise InvalidInput("The camera's focal lengths must be positive pixels.")
     cls = FittedPlacer if m is PlacementMethod.FITTED else MetricHeightPlacer
     return cls(intrinsics=intrinsics, mu=mu, stature_ratio=stature_ratio)
+
+
+def placer_from_spec(spec: PlacementSpec) -> Placer:
+    """The placer a PlacementSpec describes (what a run recorded; domain.placement)."""
+    extra = {k: v for k, v in (("stature_ratio", spec.stature_ratio),
+                               ("lateral_focal_px", spec.lateral_focal_px)) if v is not None}
+    return make_placer(spec.method, focal_model=spec.focal_model, focal_px=spec.focal_px,
+                       intrinsics=spec.intrinsics, mu=spec.mu, **extra)

@@ -11,15 +11,16 @@ from clinic_app.domain.errors import ClinicError
 log = logging.getLogger(__name__)
 
 
-def create_window(db: Any, **kwargs: Any):
+def create_window(clinic: Any, **kwargs: Any):
     from clinic_app.gui.main_window import MainWindow
 
-    return MainWindow(db, **kwargs)
+    return MainWindow(clinic, **kwargs)
 
 
 def run_app(db_url: str | None = None, argv: list[str] | None = None,
             quit_after_s: float | None = None) -> int:
-    """Open the database (upgraded to head) and run the window until it is closed.
+    """Open the clinic (services.clinic: the database and model folder these settings name,
+    exactly as the command line opens them; upgraded to head) and run the window until closed.
 
     `quit_after_s` closes the window after that many seconds (installer smoke tests).
     """
@@ -33,10 +34,9 @@ def run_app(db_url: str | None = None, argv: list[str] | None = None,
     app.setOrganizationName("clinic_app")
     install_excepthooks(st.settings_dir() / "logs" / "clinic_app.log")
     try:
-        settings = st.load_settings()
-        from clinic_app.persistence.database import open_database
+        from clinic_app.services.clinic import Clinic
 
-        db = open_database(db_url or settings.database_url or None)
+        clinic = Clinic.open(db_url)
     except Exception as exc:  # noqa: BLE001 - shown in a window, not a silent exit
         if not isinstance(exc, ClinicError):
             log.error("the database could not be opened", exc_info=True)
@@ -51,12 +51,12 @@ def run_app(db_url: str | None = None, argv: list[str] | None = None,
             QTimer.singleShot(int(quit_after_s * 1000), box.close)
         box.exec()
         return int(getattr(exc, "exit_code", 1))
-    window = create_window(db, settings=settings)
+    window = create_window(clinic)
     window.show()
     if quit_after_s is not None:
         from PySide6.QtCore import QTimer
 
         QTimer.singleShot(int(quit_after_s * 1000), window.close)
     code = app.exec()
-    db.dispose()
+    clinic.close()
     return int(code)

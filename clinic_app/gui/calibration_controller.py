@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from PySide6.QtCore import QObject, Signal
@@ -24,6 +24,9 @@ from clinic_app.gui.video_view import Overlay2D
 from clinic_app.gui.worker import TaskHandle, run_task
 from clinic_app.services import calibration as cal
 
+if TYPE_CHECKING:
+    from clinic_app.services.clinic import Clinic
+
 log = logging.getLogger(__name__)
 
 
@@ -32,9 +35,10 @@ class CalibrationController(QObject):
     fitted = Signal(object)  # FocalFit
     saved = Signal(object)  # FocalModel
 
-    def __init__(self, view: CalibrationView, db: Any, estimator_factory: Any | None = None) -> None:
+    def __init__(self, view: CalibrationView, clinic: Clinic,
+                 estimator_factory: Any | None = None) -> None:
         super().__init__(view)
-        self.view, self.db = view, db
+        self.view, self.clinic, self.db = view, clinic, clinic.db
         self._estimator_factory = estimator_factory
         self._estimator: Any | None = None
         self.samples: list[cal.FocalSample] = []
@@ -123,9 +127,7 @@ class CalibrationController(QObject):
 
         def work(task):
             if self._estimator is None:
-                factory = self._estimator_factory
-                if factory is None:
-                    from clinic_app.pose.factory import create_estimator as factory
+                factory = self._estimator_factory or self.clinic.estimator
                 self._estimator = factory()
             return cal.detect_people(video_path, frame_index, self._estimator)
 

@@ -23,6 +23,8 @@ from clinic_app.gui.review_view import ReviewView
 from clinic_app.gui.sessions_controller import SessionsController
 from clinic_app.gui.sessions_view import SessionsView
 from clinic_app.services import settings as st
+from clinic_app.services.clinic import Clinic
+from clinic_app.services.processing import ProcessingOptions
 
 log = logging.getLogger(__name__)
 
@@ -44,13 +46,19 @@ def window_settings() -> QSettings:
 class MainWindow(QMainWindow):
     PAGES = ("patients", "sessions", "processing", "review", "calibration")
 
-    def __init__(self, db: Any, settings: st.AppSettings | None = None,
+    def __init__(self, clinic: Clinic | Any, settings: st.AppSettings | None = None,
                  estimator_factory: Any | None = None) -> None:
+        """`clinic`: the composition root (services.clinic); an open Database alone is wrapped
+        in a Clinic with `settings` (default: the saved ones)."""
         super().__init__()
-        self.db = db
-        self.settings = settings or st.load_settings()
+        if not isinstance(clinic, Clinic):
+            clinic = Clinic(clinic, settings or st.load_settings())
+        elif settings is not None:
+            clinic.settings = settings
+        self.clinic = clinic
+        self.db = db = clinic.db
         #: options for every processing job on top of the settings' (tests, benchmarks:
-        #: e.g. {"max_frames": 40, "chunk_frames": 10})
+        #: e.g. {"max_frames": 40, "chunk_frames": 10}); ProcessingOptions field names
         self.extra_processing_options: dict[str, Any] = {}
         self.setWindowTitle("Clinic app \u2014 motion assessment")
         self.tabs = QTabWidget()
@@ -71,13 +79,13 @@ class MainWindow(QMainWindow):
             i = self.tabs.addTab(view, title)
             self.tabs.setTabToolTip(i, tip)
 
-        self.patients = PatientsController(self.patients_view, db)
-        self.sessions = SessionsController(self.sessions_view, db,
+        self.patients = PatientsController(self.patients_view, clinic)
+        self.sessions = SessionsController(self.sessions_view, clinic,
                                            default_camera=lambda: self.settings.camera_name)
-        self.processing = ProcessingController(self.processing_view, db, options=self.processing_options,
-                                               runner=lambda: self.settings.processing_runner)
-        self.review = ReviewController(self.review_view, db)
-        self.calibration = CalibrationController(self.calibration_view, db,
+        self.processing = ProcessingController(self.processing_view, clinic,
+                                               options=self.processing_options)
+        self.review = ReviewController(self.review_view, clinic)
+        self.calibration = CalibrationController(self.calibration_view, clinic,
                                                  estimator_factory or self._estimator)
 
         self.patients.patients_changed.connect(self.sessions.refresh)
@@ -96,22 +104,22 @@ class MainWindow(QMainWindow):
         self.refresh_all()
 
     # --- wiring -----------------------------------------------------------------------------
-    def processing_options(self) -> dict[str, Any]:
-        s = self.settings
-        opts: dict[str, Any] = {"placement": s.default_placement,
-                                "estimator": {"max_people": s.max_people}}
-        if s.max_long_side_px:
-            opts["max_long_side"] = s.max_long_side_px
-        if s.model_dir:
-            opts["estimator"]["models_dir"] = s.model_dir
-        opts.update(self.extra_processing_options)
-        return opts
+    @property
+    def settings(self) -> st.AppSettings:
+        """The clinic's settings (every controller shares the one clinic, so they see a change)."""
+        return self.clinic.settings
+
+    @settings.setter
+    def settings(self, value: st.AppSettings) -> None:
+        self.clinic.settings = value
+
+    def processing_options(self) -> ProcessingOptions:
+        """The request for the next processing job: the settings', then the extra options."""
+        return self.clinic.options(**self.extra_processing_options)
 
     def _estimator(self) -> Any:
-        """The pose estimator for the calibration wizard, from the model folder in Settings."""
-        from clinic_app.pose.factory import create_estimator
-
-        return create_estimator(**({"models_dir": self.settings.model_dir} if self.settings.model_dir else {}))
+        """The pose estimator for the calibration wizard: the settings' backend and model folder."""
+        return self.clinic.estimator()
 
     def refresh_all(self) -> None:
         self.patients.refresh()
@@ -192,7 +200,7 @@ class MainWindow(QMainWindow):
         from clinic_app.gui.settings_view import SettingsView
 
         view = SettingsView(self)
-        ctl = SettingsController(view, self.settings, self.db)
+        ctl = SettingsController(view, self.settings, self.clinic)
         ctl.saved.connect(self._settings_saved)
         self._settings_dialog = (view, ctl)
         view.open()

@@ -10,7 +10,7 @@ from __future__ import annotations
 import datetime as dt
 import logging
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QFileDialog, QListWidgetItem, QMessageBox, QTableWidgetItem
@@ -21,6 +21,9 @@ from clinic_app.domain.patients import HeightRecord, Patient
 from clinic_app.gui.errors import accept_when_done, show_error
 from clinic_app.gui.patients_view import HeightDialog, PatientDialog, PatientsView
 from clinic_app.gui.worker import TaskHandle, run_task
+
+if TYPE_CHECKING:
+    from clinic_app.services.clinic import Clinic
 
 log = logging.getLogger(__name__)
 
@@ -53,9 +56,9 @@ class PatientsController(QObject):
     patients_changed = Signal()
     report_written = Signal(str)
 
-    def __init__(self, view: PatientsView, db: Any) -> None:
+    def __init__(self, view: PatientsView, clinic: Clinic) -> None:
         super().__init__(view)
-        self.view, self.db = view, db
+        self.view, self.clinic, self.db = view, clinic, clinic.db
         self.current: Patient | None = None
         self._heights: list[HeightRecord] = []
         self.dialog: PatientDialog | HeightDialog | None = None

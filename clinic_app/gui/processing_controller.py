@@ -6,11 +6,10 @@ The processing service resumes a cancelled or killed run by itself when called a
 
 from __future__ import annotations
 
-import inspect
 import logging
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QListWidgetItem
@@ -22,6 +21,10 @@ from clinic_app.domain.task import TaskContext
 from clinic_app.gui.errors import show_error
 from clinic_app.gui.processing_queue import JobProgress, ProcessingQueue
 from clinic_app.gui.processing_view import ProcessingView
+
+if TYPE_CHECKING:
+    from clinic_app.services.clinic import Clinic
+    from clinic_app.services.processing import ProcessingOptions
 
 log = logging.getLogger(__name__)
 
@@ -60,14 +63,13 @@ def _warm_up_imports() -> None:
 class ProcessingController(QObject):
     run_finished = Signal(int, object)  # recording id, ProcessingRun
 
-    def __init__(self, view: ProcessingView, db: Any, *,
-                 options: Callable[[], dict[str, Any]] | None = None,
-                 runner: Callable[[], str] | None = None) -> None:
+    def __init__(self, view: ProcessingView, clinic: Clinic, *,
+                 options: Callable[[], ProcessingOptions] | None = None) -> None:
         super().__init__(view)
-        self.view, self.db = view, db
-        #: () -> "process" (a child process; see gui.process_runner) or "thread"
-        self._runner = runner or (lambda: "process")
-        self._options = options or (lambda: {})
+        self.view, self.clinic, self.db = view, clinic, clinic.db
+        #: () -> the whole request for the next job (default: the clinic's settings); its
+        #: runner says where it runs: "process" (a child, services.process_runner) or "thread"
+        self._options = options or clinic.options
         self._names: dict[int, str] = {}
         self.queue = ProcessingQueue(self._process, self._frame_count, self)
         q = self.queue
@@ -93,43 +95,25 @@ class ProcessingController(QObject):
 
     # --- the job ----------------------------------------------------------------------------
     def _process(self, recording_id: int, task: TaskContext) -> Any:
-        """Runs on the worker thread: the service with the options it accepts.
+        """Runs on the worker thread: the whole request, in a child process or on this thread.
 
-        Options named like fields of the service's ProcessingOptions (max_long_side,
-        max_frames, ...) travel in one; the rest as keyword arguments. The same options give
-        the same run parameters, which is what lets the service resume a cancelled run.
+        The same options give the same run parameters, which is what lets the service resume
+        a cancelled run.
         """
-        import dataclasses
+        _service_process()
+        options = self._options()
+        if options.runner == "process":
+            from clinic_app.services import process_runner
 
-        process = _service_process()
-        accepted = inspect.signature(process).parameters
-        given = dict(self._options())  # None is a value too (e.g. filter=None: no smoothing)
-        from clinic_app.services import processing as svc
-
-        opts_cls = getattr(svc, "ProcessingOptions", None)
-        kwargs: dict[str, Any] = {}
-        if opts_cls is not None and "options" in accepted:
-            names = {f.name for f in dataclasses.fields(opts_cls)}
-            packed = {k: v for k, v in given.items() if k in names}
-            kwargs = {k: v for k, v in given.items() if k in accepted and k not in names}
-            # the clinic's settings (suit colour, ...) first, then what this window chose
-            make = getattr(opts_cls, "from_settings", None) or opts_cls
-            kwargs["options"] = make(**packed)
-        else:
-            kwargs = {k: v for k, v in given.items() if k in accepted}
-        url = getattr(self.db, "url", None)
-        if self._runner() == "process" and isinstance(url, str):
-            from clinic_app.gui.process_runner import process_in_child
-
-            return process_in_child(url, recording_id, kwargs, task)
-        return process(self.db, recording_id, task=task, **kwargs)
+            return process_runner.process_in_child(self.clinic.spec(), recording_id, options, task)
+        return self.clinic.process(recording_id, options, task=task)
 
     def _frame_count(self, recording_id: int) -> int:
         from clinic_app.services import records
 
         rec = records.get_recording(self.db, recording_id)
         self._names[recording_id] = Path(rec.file_path).name
-        limit = self._options().get("max_frames")
+        limit = self._options().max_frames
         return min(rec.frame_count, int(limit)) if limit else rec.frame_count
 
     # --- commands ---------------------------------------------------------------------------
@@ -143,14 +127,13 @@ class ProcessingController(QObject):
 
     def interrupted_recordings(self) -> list[int]:
         """Recordings whose latest run was cancelled, failed half-way or left running by a crash."""
-        from clinic_app.persistence.repositories import RunRepository
         from clinic_app.services import records
+        from clinic_app.services import runs as run_service
 
-        repo = RunRepository(self.db)
         out = []
         for rec in records.list_recordings(self.db):
             rec_id = stored_id(rec.id, "recording")
-            runs = repo.runs_for_recording(rec_id)
+            runs = run_service.runs_for_recording(self.db, rec_id)
             if not runs:
                 continue
             latest = max(runs, key=lambda r: r.id or 0)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from PySide6.QtCore import QObject, QPointF, QTimer, Signal, Slot
@@ -30,6 +30,9 @@ from clinic_app.gui.skeleton_style import ROLE_LABELS
 from clinic_app.gui.video_view import Overlay2D
 from clinic_app.io.atomic import atomic_path
 
+if TYPE_CHECKING:
+    from clinic_app.services.clinic import Clinic
+
 log = logging.getLogger(__name__)
 
 
@@ -38,10 +41,11 @@ class ReviewController(QObject):
     role_changed = Signal(int, str)  # track id, role
     placement_updated = Signal(int)  # the run that holds the corrected placement
 
-    def __init__(self, view: ReviewView, db: Any | None) -> None:
+    def __init__(self, view: ReviewView, clinic: Clinic | None) -> None:
         super().__init__(view)
+        self.clinic = clinic
         self.view = view
-        self.db = db
+        self.db = clinic.db if clinic is not None else None
         self.frames: FrameDecoder | None = None
         self.series: list[SkeletonSeries] = []
         self._rows: list[np.ndarray] = []  # per series: frame -> row, -1 where absent
@@ -66,13 +70,13 @@ class ReviewController(QObject):
     # --- loading ----------------------------------------------------------------------------
     def open_recording(self, recording: SessionRecording, run_id: int | None = None) -> None:
         """Show the recording's latest finished run (or `run_id`)."""
-        from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+        from clinic_app.services import runs
 
         db = self.db
         if db is None:
             raise InvalidInput("Open a clinic database first; recordings are reviewed from it.")
         if run_id is None:
-            run = RunRepository(db).latest_done_run(stored_id(recording.id, "recording"))
+            run = runs.latest_done_run(db, stored_id(recording.id, "recording"))
             if run is None:
                 raise NotFound(
                     f"The recording {recording.file_path} has not been processed yet; "
@@ -80,7 +84,7 @@ class ReviewController(QObject):
                 )
             run_id = stored_id(run.id, "run")
         filtered = self.view.filtered_box.isChecked()
-        series = SkeletonRepository(db).load_run_series(run_id, filtered=filtered)
+        series = runs.load_run_series(db, run_id, filtered=filtered)
         self.show_series(recording, run_id, list(series))
 
     def reload(self) -> None:
@@ -236,9 +240,9 @@ class ReviewController(QObject):
         """Store `role` as the manual override of the track and redraw."""
         try:
             if self.db is not None and self.run_id is not None:
-                from clinic_app.persistence.repositories import SkeletonRepository
+                from clinic_app.services import runs
 
-                SkeletonRepository(self.db).set_manual_role(self.run_id, track_id, role)
+                runs.set_manual_role(self.db, self.run_id, track_id, role)
         except Exception as exc:  # noqa: BLE001
             show_error(self.view, exc)
             return

@@ -10,7 +10,7 @@ from __future__ import annotations
 import datetime as dt
 import logging
 from pathlib import Path
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QPixmap
@@ -27,6 +27,9 @@ from clinic_app.gui.sessions_view import (
     SetCameraDialog,
 )
 
+if TYPE_CHECKING:
+    from clinic_app.services.clinic import Clinic
+
 log = logging.getLogger(__name__)
 
 VIDEO_FILTER = "Videos (*.mp4 *.avi *.mov *.mkv *.m4v);;All files (*)"
@@ -37,9 +40,9 @@ class SessionsController(QObject):
     review_requested = Signal(object)  # SessionRecording
     recording_imported = Signal(object)  # SessionRecording
 
-    def __init__(self, view: SessionsView, db: Any, default_camera: Any = None) -> None:
+    def __init__(self, view: SessionsView, clinic: Clinic, default_camera: Any = None) -> None:
         super().__init__(view)
-        self.view, self.db = view, db
+        self.view, self.clinic, self.db = view, clinic, clinic.db
         #: () -> the camera name from Settings, preselected when importing
         self._default_camera = default_camera or (lambda: "")
         self._sessions: list[TherapySession] = []
@@ -126,12 +129,9 @@ class SessionsController(QObject):
 
     def recording_state(self, recording_id: int) -> str:
         """'not processed', or the latest run's status ('done', 'cancelled', ...)."""
-        try:
-            from clinic_app.persistence.repositories import RunRepository
+        from clinic_app.services import runs as run_service
 
-            runs = RunRepository(self.db).runs_for_recording(recording_id)
-        except ImportError:
-            return "not processed"
+        runs = run_service.runs_for_recording(self.db, recording_id)
         if not runs:
             return "not processed"
         latest = max(runs, key=lambda r: r.id or 0)

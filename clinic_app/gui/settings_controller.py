@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import logging
-from typing import Any
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import QObject, QPointF, Signal
 from PySide6.QtGui import QColor
@@ -15,15 +15,20 @@ from clinic_app.gui.errors import show_error
 from clinic_app.gui.settings_view import SettingsView, SuitPickerDialog
 from clinic_app.services import settings as st
 
+if TYPE_CHECKING:
+    from clinic_app.services.clinic import Clinic
+
 log = logging.getLogger(__name__)
 
 
 class SettingsController(QObject):
     saved = Signal(object)  # AppSettings
 
-    def __init__(self, view: SettingsView, current: st.AppSettings, db: Any | None = None) -> None:
+    def __init__(self, view: SettingsView, current: st.AppSettings,
+                 clinic: Clinic | None = None) -> None:
         super().__init__(view)
-        self.view, self.db = view, db
+        db = clinic.db if clinic is not None else None
+        self.view, self.clinic, self.db = view, clinic, db
         self.settings = current
         self._suit = current.suit
         self.picker: SuitPickerDialog | None = None

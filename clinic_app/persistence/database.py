@@ -20,6 +20,7 @@ from sqlalchemy.exc import ArgumentError, OperationalError, SQLAlchemyError
 from sqlalchemy.orm import Session, sessionmaker
 
 from clinic_app.domain.errors import DatabaseError, NotADatabase
+from clinic_app.persistence import migrate
 
 log = logging.getLogger(__name__)
 
@@ -201,8 +202,6 @@ def open_database(
     `url` may be a SQLAlchemy URL or a plain file path (taken as SQLite). Raises DatabaseTooNew
     for a database written by a newer clinic_app, DatabaseError when it cannot be reached.
     """
-    from clinic_app.persistence import migrate
-
     resolved = normalise_url(url or default_db_url())
     engine = create_db_engine(resolved, **engine_kwargs)
     db = Database(resolved, engine)

@@ -4,6 +4,10 @@ The Alembic scripts live in migrations/ at the repository root; a wheel carries 
 files under <prefix>/share/clinic_app/migrations (pyproject's data-files), and a frozen build
 next to the executable. alembic.ini at the root serves developers who run
 `alembic revision --autogenerate`.
+
+This module knows engines, not the Database class: persistence.database imports it to upgrade
+at start-up, and nothing here imports database (no import circle). Every function takes
+anything with an `engine` (a Database).
 """
 
 from __future__ import annotations
@@ -12,7 +16,7 @@ import contextlib
 import sys
 from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from alembic import command
 from alembic.config import Config
@@ -23,8 +27,12 @@ from sqlalchemy import Connection, Engine
 
 from clinic_app.domain.errors import DatabaseError, DatabaseTooNew
 
-if TYPE_CHECKING:
-    from clinic_app.persistence.database import Database
+
+class Database(Protocol):
+    """What migrations need of an open database: its engine."""
+
+    @property
+    def engine(self) -> Engine: ...
 
 def _find_migrations_dir() -> Path:
     """The Alembic script folder: the checkout's, else the installed or frozen copy."""

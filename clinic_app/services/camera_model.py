@@ -27,6 +27,7 @@ from clinic_app.domain.sessions import Camera, CameraIntrinsics
 
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
+    from clinic_app.pose.factory import BackendDescriptor
 
 #: The depth at which a relative depth uncertainty is turned into metres in sentences.
 TYPICAL_DEPTH_M = 3.0
@@ -97,7 +98,8 @@ def _metres(rel: float) -> str:
            f"{TYPICAL_DEPTH_M:.0f} m)"
 
 
-def _derived(camera: Camera | None, k: CameraIntrinsics, backend: str, name: str) -> FocalModel | None:
+def _derived(camera: Camera | None, k: CameraIntrinsics, backend: str | BackendDescriptor,
+             name: str) -> FocalModel | None:
     from clinic_app.geometry.focal_fit import focal_model_from_intrinsics
     from clinic_app.services.focal import backend_body_stature_m
 
@@ -110,11 +112,17 @@ def _derived(camera: Camera | None, k: CameraIntrinsics, backend: str, name: str
 
 
 def choose_camera_model(db: Database, camera: Camera | None, width: int, height: int, *,
-                        backend: str = "blazepose", focal_model: str | None = None) -> CameraChoice:
+                        backend: str | BackendDescriptor = "blazepose",
+                        focal_model: str | None = None) -> CameraChoice:
     """The camera model for frames of width x height px of `camera` (None: no camera known).
+
+    backend: the pose backend's name or descriptor (its body stature turns intrinsics into a
+    focal model; pose.factory).
 
     focal_model: None or "auto" for the order in the module docstring, "paper" for the paper's.
     """
+    descriptor = backend
+    backend = backend if isinstance(backend, str) else backend.name
     from clinic_app.services import records
 
     choice = (focal_model or "auto").strip().lower()
@@ -149,10 +157,10 @@ def choose_camera_model(db: Database, camera: Camera | None, width: int, height:
                 sentence = (f"Camera {camera.name!r} not calibrated: its focal length and "
                             "height were estimated from the people's recorded heights; "
                             f"distances {_metres(rel)}.")
-            return CameraChoice("people", _derived(camera, k, backend, f"{camera.name} "
+            return CameraChoice("people", _derived(camera, k, descriptor, f"{camera.name} "
                                 f"from people ({backend})"), k, rel, sentence, note)
         source = camera.calibration_source or "manual"
-        return CameraChoice("intrinsics", _derived(camera, k, backend, f"{camera.name} "
+        return CameraChoice("intrinsics", _derived(camera, k, descriptor, f"{camera.name} "
                             f"intrinsics ({backend})"), k, None,
                             f"Camera {camera.name!r} calibrated ({source}).", note)
     if model is not None and not is_paper_model(model):
@@ -168,7 +176,7 @@ def choose_camera_model(db: Database, camera: Camera | None, width: int, height:
                 f"{kind.fov_range_deg[1]:.0f}° for such cameras); distances {_metres(rel)}. "
                 "Calibrate it, or estimate it from the people (`clinic-app cameras "
                 "self-calibrate`).")
-    return CameraChoice("default", _derived(camera, k, backend, f"default {kind.name} camera "
+    return CameraChoice("default", _derived(camera, k, descriptor, f"default {kind.name} camera "
                         f"({backend})"), k, rel, sentence)
 
 

@@ -17,7 +17,7 @@ import math
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from clinic_app.domain.errors import FittingError, InvalidInput, NotFound
 from clinic_app.domain.focal import FocalModel
@@ -26,22 +26,28 @@ from clinic_app.persistence import records as rec
 from clinic_app.persistence.database import Database
 from clinic_app.services.calibration import FocalSample, check_depth, check_height
 
+if TYPE_CHECKING:
+    from clinic_app.pose.factory import BackendDescriptor
+
 #: CSV columns of a sample file: either focal_px, or the weak-perspective scale s and the box
 #: size alpha (px) from which eq. 2 gives f = Z s alpha / mu.
 CSV_FOCAL_COLUMNS = ("height_m", "depth_m", "focal_px")
 CSV_SCALE_COLUMNS = ("height_m", "depth_m", "s", "box_size_px")
 
 
-def backend_body_stature_m(backend: str) -> float:
-    """H_body (metres): the stature of a pose backend's root-relative body (its own scale)."""
-    if backend == "blazepose":
-        from clinic_app.pose.blazepose import BODY_STATURE_M
+def backend_body_stature_m(backend: str | BackendDescriptor) -> float:
+    """H_body (metres): the stature of a pose backend's root-relative body, as its descriptor
+    says (pose.factory); InvalidInput for a backend whose body has no fixed stature."""
+    from clinic_app.pose.factory import get_backend
 
-        return float(BODY_STATURE_M)
-    raise InvalidInput(
-        f"The body size of the pose backend {backend!r} is not known, so no focal model can be "
-        "derived for it; fit one from calibration samples with `clinic-app focal fit`."
-    )
+    descriptor = get_backend(backend) if isinstance(backend, str) else backend
+    if descriptor.body_stature_m is None:
+        raise InvalidInput(
+            f"The body size of the pose backend {descriptor.name!r} is not known, so no focal "
+            "model can be derived for it; fit one from calibration samples with "
+            "`clinic-app focal fit`."
+        )
+    return float(descriptor.body_stature_m)
 
 
 def camera_focal_px(intrinsics: CameraIntrinsics, width: int | None = None,
@@ -53,7 +59,7 @@ def camera_focal_px(intrinsics: CameraIntrinsics, width: int | None = None,
     return 0.5 * (k.fx + k.fy)
 
 
-def intrinsics_model(camera: Camera, backend: str, *, width: int | None = None,
+def intrinsics_model(camera: Camera, backend: str | BackendDescriptor, *, width: int | None = None,
                      height: int | None = None) -> FocalModel:
     """The model a calibrated camera implies for `backend` (not stored); InvalidInput without
     intrinsics. width/height: the frames it is for (default: the camera's image size)."""
@@ -66,13 +72,15 @@ def intrinsics_model(camera: Camera, backend: str, *, width: int | None = None,
             "samples with `clinic-app focal fit`."
         )
     f_cam = camera_focal_px(camera.intrinsics, width or camera.width, height or camera.height)
+    name = backend if isinstance(backend, str) else backend.name
     return focal_model_from_intrinsics(
         f_cam, backend_body_stature_m(backend),
-        name=f"{camera.name} intrinsics ({backend})", camera_id=camera.id,
+        name=f"{camera.name} intrinsics ({name})", camera_id=camera.id,
     )
 
 
-def derive_focal_model(db: Database, camera_name_or_id: str | int, *, backend: str = "blazepose",
+def derive_focal_model(db: Database, camera_name_or_id: str | int, *,
+                       backend: str | BackendDescriptor = "blazepose",
                        activate: bool = True) -> FocalModel:
     """Store (and by default activate for the camera) the model its intrinsics imply."""
     from clinic_app.services import records

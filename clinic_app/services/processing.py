@@ -26,8 +26,10 @@ from typing import TYPE_CHECKING, Any
 from clinic_app.domain.errors import Cancelled, ClinicError, InvalidInput, RecordingError
 from clinic_app.domain.ids import stored_id
 from clinic_app.domain.patients import Role
+from clinic_app.domain.placement import PlacementSpec, placement_method
 from clinic_app.domain.processing import PlacementMethod, ProcessingRun, RunStatus
 from clinic_app.domain.task import TaskContext
+from clinic_app.pose.factory import DEFAULT_BACKEND
 from clinic_app.pose.filtering import FilterParams
 from clinic_app.pose.roles import RoleParams
 from clinic_app.pose.tracking import TrackerParams
@@ -36,6 +38,8 @@ from clinic_app.services.run_lock import processing_lock
 
 if TYPE_CHECKING:
     from clinic_app.persistence.database import Database
+    from clinic_app.pose.factory import BackendDescriptor, BackendRegistry
+    from clinic_app.services.settings import AppSettings
 
 log = logging.getLogger(__name__)
 
@@ -67,10 +71,16 @@ def _triple(values: Any) -> tuple[int, int, int]:
 
 @dataclass
 class ProcessingOptions:
-    """Everything that changes a run's result (it all goes into the run's parameters)."""
+    """One processing request: everything that changes a run's result (it all goes into the
+    run's parameters), plus where the model files are and where the GUI runs the job (which
+    change nothing in the result, so they are not parameters).
+
+    Built by `from_settings(settings, **changes)` and passed whole, from the CLI, the GUI and
+    the processing child alike.
+    """
 
     placement: PlacementMethod = PlacementMethod.CRMH_P
-    backend: str = "blazepose"
+    backend: str = DEFAULT_BACKEND
     max_long_side: int | None = None  # px; None: full resolution
     max_frames: int | None = None  # process only frames [0, max_frames)
     focal_px: float | None = None  # crmh only: the one focal length (default: camera fx)
@@ -84,25 +94,41 @@ class ProcessingOptions:
     #: estimated past each chunk before it is committed)
     swap_window_s: float = 1.5
     estimator: dict[str, Any] = field(default_factory=dict)  # backend constructor options
+    #: frames per committed chunk (roles are decided chunk by chunk, so it is a parameter)
+    chunk_frames: int = DEFAULT_CHUNK_FRAMES
+    model_dir: str | None = None  # the model folder; None: the backend's default
+    runner: str = "process"  # GUI only: "process" (a child process) or "thread"
 
     @classmethod
-    def from_settings(cls, **changes: Any) -> ProcessingOptions:
-        """The clinic's saved choices (suit colour, placement, processing size, people limit),
-        then `changes`.
+    def from_settings(cls, settings: AppSettings, **changes: Any) -> ProcessingOptions:
+        """The clinic's saved choices (backend, placement, processing size, suit colour, people
+        limit, model folder, runner), then `changes`: a field named in `changes` (even as None)
+        wins.
 
-        A field given by name in `changes` (even as None) wins over the settings.
+        Unknown names are refused (a typo must not silently fall back to the settings).
         """
-        from clinic_app.services.settings import load_settings
-
-        st = load_settings()
+        st = settings
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(changes) - known)
+        if unknown:
+            raise InvalidInput(f"Processing has no option {unknown[0]!r}; known: "
+                               f"{', '.join(sorted(known))}.")
         base: dict[str, Any] = {
+            "backend": st.backend,
             "placement": st.default_placement,
             "max_long_side": st.max_long_side_px or None,
             "roles": RoleParams(suit_hsv_low=_triple(st.suit.hsv_low),
                                 suit_hsv_high=_triple(st.suit.hsv_high)),
             "estimator": {"max_people": st.max_people},
+            "model_dir": st.model_dir or None,
+            "runner": st.processing_runner,
         }
-        return cls(**(base | changes))
+        opts = cls(**(base | changes))
+        opts.placement = _placement(opts.placement)
+        return opts
+
+
+_placement = placement_method
 
 
 def _heights(db: Database, session: Any) -> dict[str, float | None]:
@@ -119,23 +145,20 @@ def _heights(db: Database, session: Any) -> dict[str, float | None]:
     return out
 
 
-def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any, dict[str, Any]]:
-    """The placer of a recording's run and its record: the method, the camera model and where
-    it came from (services.camera_model: the camera's own model or intrinsics, else the
-    people's self-calibration, else a default camera for the frame size)."""
-    from clinic_app.geometry.placement import make_placer
+def placement_spec(db: Database, recording: Any, opts: ProcessingOptions,
+                   backend: BackendDescriptor | None = None) -> PlacementSpec:
+    """How this recording's people will be placed: the options' method with the camera model
+    and where it came from (services.camera_model: the camera's own model or intrinsics, else
+    the people's self-calibration, else a default camera for the frame size)."""
     from clinic_app.services import records
     from clinic_app.services.camera_model import choose_camera_model
 
     camera = records.get_camera(db, recording.camera_id) if recording.camera_id else None
     choice = choose_camera_model(db, camera, int(recording.width), int(recording.height),
-                                 backend=opts.backend, focal_model=opts.focal_model)
-    intrinsics = choice.intrinsics
-    info: dict[str, Any] = {"method": opts.placement.value, "mu": opts.mu,
-                            "camera": choice.as_json()}
-    focal_model = None
-    focal_px = opts.focal_px
-    if opts.placement is PlacementMethod.CRMH_P:
+                                 backend=backend or opts.backend, focal_model=opts.focal_model)
+    camera_json = choice.as_json()
+    method = opts.placement
+    if method is PlacementMethod.CRMH_P:
         focal_model, source = choice.focal_model, choice.source
         if focal_model is None:  # a backend of unknown body size: intrinsics imply no model
             from clinic_app.domain.errors import NotFound
@@ -146,25 +169,29 @@ def _placer(db: Database, recording: Any, opts: ProcessingOptions) -> tuple[Any,
             except NotFound:
                 focal_model = PAPER_FOCAL_MODEL
             source = "general"
-            info["camera"]["sentence"] += (
+            camera_json["sentence"] += (
                 f" The body size of the pose backend {opts.backend!r} is not known, so CRMH-p "
                 f"uses the general focal model {focal_model.name!r} instead.")
-        info["focal_model"] = {"id": focal_model.id, "name": focal_model.name,
-                               "slope": focal_model.slope, "intercept": focal_model.intercept,
-                               "fit_method": focal_model.fit_method, "source": source}
-        if not choice.calibrated or source == "general":
-            info["focal_model"]["camera_calibrated"] = False
-    elif opts.placement is PlacementMethod.CRMH and focal_px is None and intrinsics is not None:
-        focal_px = 0.5 * (intrinsics.fx + intrinsics.fy)
-    if opts.placement is PlacementMethod.CRMH:
-        info["focal_px"] = focal_px
-    if opts.placement in (PlacementMethod.METRIC_HEIGHT, PlacementMethod.FITTED) and (
-        intrinsics is not None
-    ):
-        info["intrinsics"] = dataclasses.asdict(intrinsics)
-    placer = make_placer(opts.placement, focal_model=focal_model, focal_px=focal_px,
-                         intrinsics=intrinsics, mu=opts.mu)
-    return placer, info
+        return PlacementSpec(method, mu=opts.mu, camera=camera_json, focal_model=focal_model,
+                             focal_source=source,
+                             calibrated=choice.calibrated and source != "general")
+    if method is PlacementMethod.CRMH:
+        focal_px = opts.focal_px
+        if focal_px is None and choice.intrinsics is not None:
+            focal_px = 0.5 * (choice.intrinsics.fx + choice.intrinsics.fy)
+        return PlacementSpec(method, mu=opts.mu, camera=camera_json, focal_px=focal_px,
+                             calibrated=choice.calibrated)
+    return PlacementSpec(method, mu=opts.mu, camera=camera_json, intrinsics=choice.intrinsics,
+                         calibrated=choice.calibrated)
+
+
+def _placer(db: Database, recording: Any, opts: ProcessingOptions,
+            backend: BackendDescriptor | None = None) -> tuple[Any, dict[str, Any]]:
+    """The placer and the PlacementSpec's JSON that the run records."""
+    from clinic_app.geometry.placement import placer_from_spec
+
+    spec = placement_spec(db, recording, opts, backend)
+    return placer_from_spec(spec), spec.to_json()
 
 
 def run_parameters(opts: ProcessingOptions, estimator: Any, ctx: RunContext) -> dict[str, Any]:
@@ -187,20 +214,21 @@ def process_recording(
     db: Database,
     recording_id: int,
     *,
-    placement: PlacementMethod | str | None = None,
-    backend: str = "blazepose",
     options: ProcessingOptions | None = None,
     task: TaskContext | None = None,
-    chunk_frames: int = DEFAULT_CHUNK_FRAMES,
     timings: dict[str, float] | None = None,
     again: bool = False,
+    backends: BackendRegistry | None = None,
+    chunk_frames: int | None = None,
 ) -> ProcessingRun:
     """Process one recording (or resume its unfinished run) and return the finished run.
 
-    Without `options`, the clinic's settings (suit colour, placement, processing size) apply.
-    A finished run with the same backend, placement and parameters is returned as it is,
-    unless `again` asks for a new one. `chunk_frames` is one of those parameters: roles are
-    decided chunk by chunk, so it can change the result.
+    `options` is the whole request (ProcessingOptions.from_settings; without it, the saved
+    settings); its backend is looked up in `backends` (the clinic's registry; default the
+    process-wide one) and is the one that runs. A finished run with the same backend,
+    placement and parameters is returned as it is, unless `again` asks for a new one.
+    `chunk_frames`, if given, replaces the options' (roles are decided chunk by chunk, so it is
+    one of the parameters).
 
     Raises Cancelled after marking the run cancelled when `task` is cancelled; RecordingError
     (its sentence also stored as the run's error) for a missing, changed, corrupt, truncated or
@@ -209,13 +237,17 @@ def process_recording(
     processing of the same recording while one runs is refused (services.run_lock), and
     options out of range are refused before any run is created.
     """
-    opts = dataclasses.replace(options or ProcessingOptions.from_settings(), backend=backend)
-    if placement is not None:
-        try:
-            opts.placement = PlacementMethod(str(placement))
-        except ValueError:
-            raise InvalidInput(f"Unknown placement method {placement!r}; choose one of "
-                               f"{', '.join(m.value for m in PlacementMethod)}.") from None
+    from clinic_app.pose.factory import BACKENDS
+
+    if options is None:
+        from clinic_app.services.settings import load_settings
+
+        options = ProcessingOptions.from_settings(load_settings())
+    opts = dataclasses.replace(options, placement=_placement(options.placement))
+    if chunk_frames is not None:
+        opts.chunk_frames = int(chunk_frames)
+    chunk_frames = opts.chunk_frames
+    backend = (backends if backends is not None else BACKENDS)[opts.backend]
     if chunk_frames < 1:
         raise InvalidInput("A chunk must hold at least one frame.")
     if not opts.swap_window_s > 0:
@@ -226,28 +258,28 @@ def process_recording(
         raise InvalidInput("The processing size (long side) must be 160 to 16384 pixels, or 0 "
                            "for full resolution.")
     with processing_lock(db, int(recording_id)):
-        return _process_locked(db, recording_id, opts, task, chunk_frames, timings, again)
+        return _process_locked(db, recording_id, opts, backend, task, chunk_frames, timings,
+                               again)
 
 
 def _process_locked(db: Database, recording_id: int, opts: ProcessingOptions,
-                    task: TaskContext | None, chunk_frames: int,
+                    backend: BackendDescriptor, task: TaskContext | None, chunk_frames: int,
                     timings: dict[str, float] | None, again: bool) -> ProcessingRun:
     """process_recording once the options are checked and the recording's lock is held."""
     from clinic_app.persistence.repositories import RunRepository
-    from clinic_app.pose.factory import create_estimator
     from clinic_app.pose.video import FrameSource
     from clinic_app.services import records
 
     timings = timings if timings is not None else {}
     recording = records.get_recording(db, recording_id)
     session = records.get_session(db, recording.session_id)
-    placer, placer_info = _placer(db, recording, opts)
+    placer, placer_info = _placer(db, recording, opts, backend)
     # fitted: processed frame by frame as metric-height, then fitted from what was stored
     fit_after = opts.placement is PlacementMethod.FITTED
     if fit_after:
         opts.placement = PlacementMethod.METRIC_HEIGHT
         placer_info["method"] = PlacementMethod.METRIC_HEIGHT.value
-    estimator = create_estimator(opts.backend, **opts.estimator)
+    estimator = backend.create(opts.model_dir, **opts.estimator)
     try:
         runs = RunRepository(db)
         ctx = RunContext(recording, session, _heights(db, session), {}, placer, placer_info)

@@ -23,10 +23,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
-from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.ids import stored_id
+from clinic_app.domain.placement import PlacementSpec
 from clinic_app.domain.processing import ProcessingRun, RunStatus
-from clinic_app.domain.sessions import CameraIntrinsics
 from clinic_app.domain.skeleton import PersonFrame, SkeletonSeries, TrackChunk, TrackRole
 from clinic_app.domain.task import TaskContext
 
@@ -38,26 +37,10 @@ CHUNK_FRAMES = 3000
 
 
 def placer_from_parameters(info: dict[str, Any]) -> Any:
-    """The placer a run used, rebuilt from the placement parameters it recorded."""
-    from clinic_app.geometry.placement import make_placer
+    """The placer a run used, rebuilt from the placement it recorded (a PlacementSpec's JSON)."""
+    from clinic_app.geometry.placement import placer_from_spec
 
-    method = info.get("method")
-    fm = info.get("focal_model") or None
-    focal_model = None
-    if fm is not None:
-        focal_model = FocalModel(id=fm.get("id"), name=str(fm.get("name", "")),
-                                 slope=float(fm["slope"]), intercept=float(fm["intercept"]))
-    k = info.get("intrinsics") or None
-    intrinsics = None
-    if k is not None:
-        intrinsics = CameraIntrinsics(float(k["fx"]), float(k["fy"]), float(k["cx"]),
-                                      float(k["cy"]), int(k["width"]), int(k["height"]))
-    kwargs: dict[str, Any] = {}
-    for key in ("stature_ratio", "lateral_focal_px"):
-        if info.get(key) is not None:
-            kwargs[key] = float(info[key])
-    return make_placer(str(method), focal_model=focal_model, focal_px=info.get("focal_px"),
-                       intrinsics=intrinsics, mu=float(info.get("mu", 2.0)), **kwargs)
+    return placer_from_spec(PlacementSpec.from_json(info))
 
 
 def root_relative(joints: np.ndarray, convention: str) -> np.ndarray:
@@ -167,6 +150,7 @@ def replace_with_roles(db: Database, run_id: int, *,
     or calibrated since: services.camera_calibration); the new run records it.
     Raises InvalidInput for a run that is not finished (resume it first) or holds no person.
     """
+    from clinic_app.geometry.placement import placer_from_spec
     from clinic_app.persistence.repositories import SkeletonRepository
     from clinic_app.pose.filtering import FilterParams, filter_series
     from clinic_app.services import records
@@ -181,7 +165,8 @@ def replace_with_roles(db: Database, run_id: int, *,
     if placement is not None:
         placer, params["placement"] = placement
     else:
-        placer = placer_from_parameters(params.get("placement") or {"method": run.placement.value})
+        placer = placer_from_spec(PlacementSpec.from_json(params.get("placement"),
+                                                          default_method=run.placement))
     heights: dict[str, float | None] = params.get("heights_m") or {}
     filter_params = params.get("filter")
     image_size = (int(recording.width), int(recording.height))

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from clinic_app.domain.errors import InvalidInput, ReportError
+from clinic_app.domain.placement import PlacementSpec
 from clinic_app.domain.task import TaskContext
 from clinic_app.metrics.catalogue import REPORT_KEYS
 from clinic_app.metrics.progress import ProgressPoint, measure_progress
@@ -34,19 +35,14 @@ SNAPSHOT_COUNT = 3
 
 
 def focal_description(parameters: dict[str, Any], placement: str) -> str:
-    """How the run's people were placed in depth, from the run's stored parameters."""
+    """How the run's people were placed in depth, from the run's stored PlacementSpec."""
     info = parameters.get("placement") if isinstance(parameters, dict) else None
-    info = info if isinstance(info, dict) else {}
-    model = info.get("focal_model")
-    if isinstance(model, dict) and "slope" in model and "intercept" in model:
-        name = f" ({model['name']})" if model.get("name") else ""
-        return f"f = {float(model['slope']):.2f} h + {float(model['intercept']):.2f} px{name}"
-    if info.get("focal_px") is not None:
-        return f"f = {float(info['focal_px']):.1f} px (one focal length)"
-    if isinstance(info.get("intrinsics"), dict):
-        k = info["intrinsics"]
-        return f"intrinsics fx {float(k.get('fx', float('nan'))):.1f} px, body scaled to height"
-    return "not recorded" if placement != "metric-height" else "camera intrinsics"
+    try:
+        spec = PlacementSpec.from_json(info if isinstance(info, dict) else None,
+                                       default_method=placement)
+    except (InvalidInput, KeyError, TypeError, ValueError):
+        return "not recorded"
+    return spec.focal_text()
 
 
 def _age_years(birth_year_month: str | None, day: dt.date) -> float | None:

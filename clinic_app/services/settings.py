@@ -64,7 +64,8 @@ class AppSettings:
 
     schema_version: int = SCHEMA_VERSION
     database_url: str = ""  # "" -> CLINIC_DB_URL or the default SQLite file
-    model_dir: str = ""  # "" -> the bundled model folder
+    model_dir: str = ""  # "" -> CLINIC_MODELS_DIR or the bundled model folder
+    backend: str = "blazepose"  # the pose backend processing runs (pose.factory's names)
     suit: SuitColour = field(default_factory=SuitColour)
     default_placement: PlacementMethod = PlacementMethod.CRMH_P
     camera_name: str = ""
@@ -77,6 +78,9 @@ class AppSettings:
     processing_runner: str = "process"
 
     def __post_init__(self) -> None:
+        if not str(self.backend).strip():
+            raise InvalidInput("The settings name no pose backend; choose one in Settings "
+                               "(the bundled one is 'blazepose').")
         if self.processing_runner not in ("process", "thread"):
             raise InvalidInput("Processing runs in a 'process' or a 'thread'; the settings file "
                                f"says {self.processing_runner!r}.")

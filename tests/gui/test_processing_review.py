@@ -195,6 +195,7 @@ def test_cancel_then_resume_after_restart_gives_the_same_series(window, qtbot, d
     from clinic_app.gui.main_window import MainWindow
     from clinic_app.persistence.database import open_database
     from clinic_app.services.processing import ProcessingOptions, process_recording
+    from clinic_app.services.settings import load_settings
 
     video = shared_file("pose2sim/multi_cam01.mp4")
     rec = _prepare(window, video)
@@ -240,8 +241,8 @@ def test_cancel_then_resume_after_restart_gives_the_same_series(window, qtbot, d
         sess = records.create_session(other, "C017", "T02", dt.date(2026, 2, 2), "imitation game")
         rec2 = records.import_recording(other, sess.id, video)
         packed = {k: v for k, v in options.items() if k != "chunk_frames"}
-        ref_run = process_recording(other, rec2.id, options=ProcessingOptions.from_settings(**packed),
-                                    chunk_frames=10)
+        ref_run = process_recording(other, rec2.id, chunk_frames=10,
+                                    options=ProcessingOptions.from_settings(load_settings(), **packed))
         ref = _series(other, ref_run.id)
     finally:
         other.dispose()
@@ -292,7 +293,7 @@ def test_closing_mid_run_or_a_crash_leaves_a_run_the_next_start_resumes(window, 
 
 def test_two_queued_recordings_run_one_after_another(window, qtbot, database, monkeypatch):
     """Here on a worker thread in this process (Settings' other processing runner)."""
-    from clinic_app.gui import process_runner
+    from clinic_app.services import process_runner
 
     children = []
     monkeypatch.setattr(process_runner, "process_in_child", lambda *a: children.append(a))

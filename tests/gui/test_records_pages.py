@@ -182,7 +182,7 @@ def test_settings_dialog_saves_and_refuses_bad_size(window, _private_app_home):
     stored = st.load_settings()
     assert stored.default_placement is PlacementMethod.CRMH and stored.max_long_side_px == 960
     assert window.settings == stored
-    assert window.processing_options()["max_long_side"] == 960
+    assert window.processing_options().max_long_side == 960
 
 
 def test_suit_picker_samples_a_frame(window, qtbot):

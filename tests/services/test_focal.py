@@ -109,7 +109,7 @@ def test_derive_refuses_cameras_without_intrinsics_and_stores_nothing(database):
     with pytest.raises(NotFound, match="no camera 'nope'"):
         focal.derive_focal_model(database, "nope")
     records.add_camera(database, "cal", intrinsics=CAM01)
-    with pytest.raises(InvalidInput, match="body size of the pose backend 'openpose'"):
+    with pytest.raises(InvalidInput, match="Unknown pose backend 'openpose'; choose one of: blazepose"):
         focal.derive_focal_model(database, "cal", backend="openpose")
     assert _models(database) == before
 
