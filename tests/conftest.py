@@ -117,3 +117,15 @@ def saved_settings(tmp_path):
                               model_dir=str(models))
     st.save_settings(settings)
     return settings
+
+
+@pytest.fixture
+def nobody_backend():
+    """A second pose backend (tests/services/fake_backend.py) in the process-wide registry."""
+    from clinic_app.pose.factory import BACKENDS
+    from tests.services import fake_backend
+
+    BACKENDS.register(fake_backend.descriptor())
+    fake_backend.FRAMES_SEEN.clear()
+    yield fake_backend.NAME
+    BACKENDS.descriptors.pop(fake_backend.NAME, None)

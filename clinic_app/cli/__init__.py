@@ -3,8 +3,10 @@
 Each command group lives in its own module under clinic_app.cli with a
 `register(subparsers)` function; modules import only argparse and the domain at top level,
 and load services (and through them numpy, OpenCV, torch, Qt) inside their handlers, so that
-`clinic-app --help` starts fast. Exit codes: 0 done, 2 bad input, 1 a failure of ours or of
-the machine (cli._boundary turns each into a sentence).
+`clinic-app --help` starts fast. A handler opens the clinic with `_db.open_clinic(args)` (the
+saved settings, the database they or --db name, the pose backends: the same clinic the GUI
+opens) and calls services, never persistence. Exit codes: 0 done, 2 bad input, 1 a failure of
+ours or of the machine (cli._boundary turns each into a sentence).
 """
 
 from __future__ import annotations

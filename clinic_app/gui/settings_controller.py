@@ -35,6 +35,13 @@ class SettingsController(QObject):
         v = view
         v.database_url.setText(current.database_url)
         v.model_dir.setText(current.model_dir)
+        from clinic_app.pose.factory import BACKENDS
+
+        for d in (clinic.backends if clinic is not None else BACKENDS).values():
+            v.backend.addItem(f"{d.name} — {d.description}" if d.description else d.name, d.name)
+        if v.backend.findData(current.backend) < 0:  # a backend this build does not have
+            v.backend.addItem(f"{current.backend} (not available)", current.backend)
+        v.backend.setCurrentIndex(v.backend.findData(current.backend))
         v.placement.setCurrentIndex(max(0, v.placement.findData(current.default_placement.value)))
         if db is not None:
             try:
@@ -69,6 +76,7 @@ class SettingsController(QObject):
         return self.settings.replace(
             database_url=v.database_url.text().strip(),
             model_dir=v.model_dir.text().strip(),
+            backend=str(v.backend.currentData()),
             default_placement=PlacementMethod(v.placement.currentData()),
             camera_name=v.camera.currentText().strip(),
             max_long_side_px=int(v.max_long_side.value()),

@@ -37,6 +37,8 @@ class SettingsView(QDialog):
         self.model_dir = QLineEdit()
         self.model_dir.setPlaceholderText("default: the bundled pose model")
         self.browse_models = QPushButton("Browse\u2026")
+        self.backend = QComboBox()
+        self.backend.setToolTip("The pose model that finds people in each frame")
         self.placement = QComboBox()
         for value, label in PLACEMENT_LABELS.items():
             self.placement.addItem(label, value)
@@ -69,6 +71,7 @@ class SettingsView(QDialog):
         form = QFormLayout()
         form.addRow("Database", row(self.database_url, self.browse_db))
         form.addRow("Model files", row(self.model_dir, self.browse_models))
+        form.addRow("Pose backend", self.backend)
         form.addRow("Placement", self.placement)
         form.addRow("Camera", self.camera)
         form.addRow("Processing size", self.max_long_side)

@@ -18,6 +18,7 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput, ReportError
 from clinic_app.domain.placement import PlacementSpec
+from clinic_app.domain.skeleton import TrackRole
 from clinic_app.domain.task import TaskContext
 from clinic_app.metrics.catalogue import REPORT_KEYS
 from clinic_app.metrics.progress import ProgressPoint, measure_progress
@@ -63,10 +64,10 @@ def _pick_snapshots(db: Database, result: RecordingMeasures, count: int = SNAPSH
     if result.run.id is None:
         return ()
     series = SkeletonRepository(db).load_run_series(result.run.id)
-    child = merge_role(series, "child")
+    child = merge_role(series, TrackRole.CHILD)
     if child is None or child.frames.size == 0:
         return ()
-    therapist = merge_role(series, "therapist")
+    therapist = merge_role(series, TrackRole.THERAPIST)
     picks = representative_frames(child.frames, child.joints, child.convention, count)
     bones = tuple(get_convention(child.convention).bones)
     out = []

@@ -54,3 +54,16 @@ def test_a_record_made_in_the_gui_is_seen_by_the_command_line(saved_settings, ca
     code, out, err = _cli(capsys, "patients", "list", "--json")
     assert code == 0, err
     assert [p["code"] for p in json.loads(out)] == ["C-GUI"]
+
+
+def test_the_settings_dialog_offers_the_clinics_backends_and_processing_follows(
+        nobody_backend, window):
+    ctl = window.open_settings()
+    v = ctl.view
+    names = [v.backend.itemData(i) for i in range(v.backend.count())]
+    assert names[0] == "blazepose" and nobody_backend in names
+    assert window.processing_options().backend == "blazepose"
+    v.backend.setCurrentIndex(v.backend.findData(nobody_backend))
+    saved = ctl.save()
+    assert saved is not None and saved.backend == nobody_backend
+    assert window.processing_options().backend == nobody_backend  # the next job runs it

@@ -45,16 +45,6 @@ def _tiny_video(path: Path, frames: int = 8) -> Path:
     return path
 
 
-@pytest.fixture
-def nobody_backend():
-    from clinic_app.pose.factory import BACKENDS
-
-    BACKENDS.register(fake_backend.descriptor())
-    fake_backend.FRAMES_SEEN.clear()
-    yield fake_backend.NAME
-    BACKENDS.descriptors.pop(fake_backend.NAME, None)
-
-
 def _recording(tmp_path: Path, capsys) -> int:
     for argv in (("patients", "add", "C1", "--role", "child"), ("heights", "add", "C1", "1.10"),
                  ("sessions", "add", "C1", "--date", "2025-01-01")):
