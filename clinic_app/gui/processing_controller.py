@@ -203,10 +203,10 @@ class ProcessingController(QObject):
         run_id = getattr(run, "id", None)
         if self.db is None or run_id is None:
             return ""
-        from clinic_app.persistence.repositories import SkeletonRepository
+        from clinic_app.services import runs as run_service
 
         try:
-            tracks = SkeletonRepository(self.db).tracks(int(run_id))
+            tracks = run_service.tracks(self.db, int(run_id))
         except Exception:  # noqa: BLE001 - a summary line must not fail a finished run
             log.exception("the suggested roles of run %s could not be read", run_id)
             return ""
