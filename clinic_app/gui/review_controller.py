@@ -127,13 +127,13 @@ class ReviewController(QObject):
     def _camera_line(self, run_id: int | None) -> str | None:
         """Where the run's camera model came from, in plain words (services.camera_model)."""
         from clinic_app.domain.errors import ClinicError
-        from clinic_app.persistence.repositories import RunRepository
+        from clinic_app.services import runs
         from clinic_app.services.camera_model import camera_line
 
         if self.db is None or run_id is None:
             return None
         try:
-            return camera_line(RunRepository(self.db).get_run(int(run_id)).parameters)
+            return camera_line(runs.get_run(self.db, int(run_id)).parameters)
         except ClinicError:
             return None
 
