@@ -23,6 +23,12 @@ STORED = [
      "focal_model": {"id": 4, "name": "Room 2", "slope": 300.0, "intercept": 12.5,
                      "fit_method": "ransac-weighted", "source": "camera"}},
     {"method": "crmh", "mu": 2.0, "focal_px": 1059.0},
+    {"method": "crmh-p", "mu": 2.0,
+     "camera": {"source": "default", "calibrated": False,
+                "sentence": "Camera not calibrated: assumed to be a phone camera."},
+     "focal_model": {"id": None, "name": "default phone camera (blazepose)", "slope": 500.0,
+                     "intercept": 0.0, "fit_method": "intrinsics", "source": "default",
+                     "camera_calibrated": False}},
     {"method": "crmh", "mu": 2.0, "focal_px": None},
     {"method": "metric-height", "mu": 2.0,
      "intrinsics": {"fx": 1060.0, "fy": 1058.0, "cx": 960.0, "cy": 540.0, "width": 1920,
@@ -38,11 +44,14 @@ def test_stored_placements_read_back_to_the_same_json(stored):
 
 def test_the_description_says_the_method_the_model_and_whether_the_camera_is_calibrated():
     general = PlacementSpec(PlacementMethod.CRMH_P, focal_model=PAPER_FOCAL_MODEL,
-                            focal_source="general")
+                            focal_source="general", calibrated=False)
     assert not general.camera_calibrated
     assert general.describe() == (
         "CRMH-p: the focal length follows each person's height (f = 164.47 h + 135.23 px "
         "(Santos et al. (paper))); the camera is uncalibrated, so depths are approximate.")
+    stored = PlacementSpec.from_json(STORED[3])
+    assert not stored.camera_calibrated and stored.describe().endswith(
+        "depths are approximate. Camera not calibrated: assumed to be a phone camera.")
     metric = PlacementSpec(PlacementMethod.METRIC_HEIGHT, intrinsics=K)
     assert metric.camera_calibrated and "fx 1060.0 px" in metric.describe()
     assert PlacementSpec(PlacementMethod.CRMH, focal_px=1059.0).focal_text() == (
