@@ -24,8 +24,8 @@ def test_fitted_run_is_derived_from_a_kept_metric_height_run(database):
     records.add_camera(database, "cam01", width=1088, height=1920, intrinsics=CAM01)
     rec = records.import_recording(database, session, shared_file("pose2sim/single_cam01.mp4"),
                                    camera_name="cam01")  # fmt: skip
-    opts = options(max_frames=30)
-    fitted = process_recording(database, rec.id, placement="fitted", options=opts,
+    opts = options(max_frames=30, placement=PlacementMethod.FITTED)
+    fitted = process_recording(database, rec.id, options=opts,
                                chunk_frames=CHUNK)  # fmt: skip
     assert fitted.placement is PlacementMethod.FITTED and fitted.status is RunStatus.DONE
     source = RunRepository(database).get_run(fitted.parameters["fitted_from"])
@@ -44,7 +44,7 @@ def test_fitted_run_is_derived_from_a_kept_metric_height_run(database):
     before = skeletons.load_series(source.id, man.track_id)
     assert np.abs(before.joints_3d[ok] - man.joints_3d[ok]).max() > 0.01
     # asked again: the same fitted run, nothing fitted twice
-    again = process_recording(database, rec.id, placement="fitted", options=opts,
+    again = process_recording(database, rec.id, options=opts,
                               chunk_frames=CHUNK)  # fmt: skip
     assert again.id == fitted.id
 

@@ -7,6 +7,7 @@ import json
 import pytest
 
 from clinic_app.domain.errors import InvalidInput
+from clinic_app.domain.processing import PlacementMethod
 from clinic_app.domain.sessions import CameraIntrinsics
 from clinic_app.services import records
 from clinic_app.services.processing import process_recording
@@ -33,7 +34,7 @@ def processed(tmp_path_factory):
     records.add_camera(db, "cam01", width=1088, height=1920, intrinsics=CAM01)
     rec = records.import_recording(db, session.id, shared_file("pose2sim/single_cam01.mp4"),
                                    camera_name="cam01")  # fmt: skip
-    process_recording(db, rec.id, placement="fitted", options=options())
+    process_recording(db, rec.id, options=options(placement=PlacementMethod.FITTED))
     return db, rec
 
 
