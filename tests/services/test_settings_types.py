@@ -53,4 +53,4 @@ def test_the_people_limit_covers_a_group_of_ten_and_reaches_the_backend(tmp_path
     path.write_text(json.dumps(data))
     assert load_settings(path).max_people == 10
     save_settings(AppSettings(max_people=14))
-    assert ProcessingOptions.from_settings().estimator == {"max_people": 14}
+    assert ProcessingOptions.from_settings(load_settings()).estimator == {"max_people": 14}
