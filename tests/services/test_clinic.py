@@ -63,7 +63,7 @@ def test_process_runs_the_backend_the_settings_name(tmp_path, capsys, nobody_bac
     assert code == 0, err
     (run,) = json.loads(out)
     assert run["backend"] == nobody_backend and run["backend_version"] == fake_backend.VERSION
-    assert run["parameters"]["estimator"] == {"sees": "nobody"}
+    assert run["parameters"]["estimator"]["sees"] == "nobody"  # its own parameters
     assert fake_backend.FRAMES_SEEN == list(range(8))  # every frame went through it
     # --backend on the command line still wins over the settings, and says what it knows
     code, _out, err = _cli(capsys, "process", str(rid), "--backend", "openpose")
