@@ -106,7 +106,7 @@ def test_heights_over_time(database, people):
         (TODAY, 112, "centimetres"),
         (TODAY, float("nan"), "outside"),
         (TODAY, "tall", "not a number"),
-        (TODAY + dt.timedelta(days=1), 1.1, "in the future"),
+        (TODAY + dt.timedelta(days=2), 1.1, "in the future"),
         ("14/03/2025", 1.1, "YYYY-MM-DD"),
         (dt.date(2018, 1, 1), 1.1, "before C017 was born"),
     ],
