@@ -8,20 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from clinic_app.cli import main
 from tests.conftest import shared_file
-
-
-@pytest.fixture
-def cli(tmp_path, capsys):
-    db = tmp_path / "clinic.sqlite3"
-
-    def run(*argv: str) -> tuple[int, str, str]:
-        code = main(["--db", str(db), *argv])
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
 
 
 def run_json(cli, *argv: str):

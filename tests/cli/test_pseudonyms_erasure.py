@@ -8,21 +8,6 @@ import sqlite3
 
 import pytest
 
-from clinic_app.cli import main
-
-
-@pytest.fixture
-def cli(tmp_path, capsys):
-    db = tmp_path / "clinic.sqlite3"
-
-    def run(*argv: str) -> tuple[int, str, str]:
-        code = main(["--db", str(db), *argv])
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    run.db = db  # type: ignore[attr-defined]
-    return run
-
 
 @pytest.mark.parametrize("code", ["Maria.Silva", "JoaoPereira2019", "c017", "MARIASILVA",
                                   "C 017", "C_017", "C017-", "C--17", "C" * 17, "Ana"])

@@ -12,19 +12,6 @@ from clinic_app.cli import main
 from tests.conftest import shared_file
 
 
-@pytest.fixture
-def cli(tmp_path, capsys):
-    db = tmp_path / "clinic.sqlite3"
-
-    def run(*argv: str) -> tuple[int, str, str]:
-        code = main(["--db", str(db), *argv])
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    run.db = db  # type: ignore[attr-defined]
-    return run
-
-
 def run_json(cli, *argv: str):
     code, out, err = cli(*argv, "--json")
     assert code == 0, err

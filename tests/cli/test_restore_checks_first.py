@@ -9,23 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from clinic_app.cli import main
 from clinic_app.persistence import migrate
 from clinic_app.persistence.database import open_database
 from clinic_app.services import records
-
-
-@pytest.fixture
-def cli(tmp_path, capsys):
-    db = tmp_path / "clinic.sqlite3"
-
-    def run(*argv: str) -> tuple[int, str, str]:
-        code = main(["--db", str(db), *argv])
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    run.db = db  # type: ignore[attr-defined]
-    return run
 
 
 def _codes(cli) -> list[str]:
