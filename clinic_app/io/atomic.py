@@ -82,11 +82,18 @@ def atomic_write(path: str | os.PathLike[str], mode: str = "w", *, encoding: str
 @contextlib.contextmanager
 def _atomic_write(target: Path, mode: str, encoding: str | None, newline: str | None) -> Iterator[IO[Any]]:
     fd, tmp = _create_or_explain(target)
-    try:
+    with _replacing(tmp, target):
         with os.fdopen(fd, mode, encoding=encoding, newline=newline) as fh:
             yield fh
             fh.flush()
             os.fsync(fh.fileno())
+
+
+@contextlib.contextmanager
+def _replacing(tmp: Path, target: Path) -> Iterator[None]:
+    """Rename the filled `tmp` over `target` when the block ends well; remove it otherwise."""
+    try:
+        yield
         _finish(tmp, target)
     except OSError as exc:
         tmp.unlink(missing_ok=True)
@@ -128,17 +135,10 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     target = Path(path)
     fd, tmp = _create_or_explain(target)
     os.close(fd)
-    try:
+    with _replacing(tmp, target):
         yield tmp
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
-        _finish(tmp, target)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise _explained(exc, target) from exc
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 def write_text(path: str | os.PathLike[str], text: str, *, encoding: str = "utf-8") -> Path:
