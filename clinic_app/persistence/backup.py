@@ -75,6 +75,15 @@ def clinic_files(db: Database) -> list[tuple[str, str]]:
     return out
 
 
+def _copy_whole(source: Path, dest: Path) -> None:
+    """SQLite's online backup of `source` into `dest`, whole or not at all (no journal left)."""
+    with atomic_path(dest) as partial:
+        try:
+            _copy(source, partial)
+        finally:
+            partial.with_name(partial.name + "-journal").unlink(missing_ok=True)
+
+
 def backup_database(db: Database, destination: str | os.PathLike[str], *,
                     overwrite: bool = False) -> Path:
     """Copy the open database to `destination` (a new file unless `overwrite`); returns it."""
@@ -82,11 +91,7 @@ def backup_database(db: Database, destination: str | os.PathLike[str], *,
     dest = check_output_path(destination, overwrite=overwrite, what="the backup",
                              example="clinic-backup.sqlite3", protected=clinic_files(db))
     try:
-        with atomic_path(dest) as partial:
-            try:
-                _copy(source, partial)
-            finally:
-                partial.with_name(partial.name + "-journal").unlink(missing_ok=True)
+        _copy_whole(source, dest)
     except sqlite3.Error as exc:
         raise DatabaseError(f"The backup to {dest} failed: {exc}.", details=repr(exc)) from exc
     return dest
@@ -163,11 +168,7 @@ def keep_safety_copy(target: Path, why: str) -> Path | None:
         return None
     dest = safety_copy_path(target, why)
     try:
-        with atomic_path(dest) as partial:
-            try:
-                _copy(target, partial)
-            finally:
-                partial.with_name(partial.name + "-journal").unlink(missing_ok=True)
+        _copy_whole(target, dest)
     except sqlite3.Error as exc:
         raise DatabaseError(f"The database could not be copied to {dest} before it is "
                             f"replaced; nothing was changed: {exc}.", details=repr(exc)) from exc
