@@ -18,6 +18,7 @@ import pytest
 from clinic_app.gui import errors, i18n
 from clinic_app.services import records
 from tests.conftest import shared_file
+from tests.gui.conftest import screenshot
 from tests.gui.test_portuguese import ENGLISH_WORDS, _words
 
 
@@ -59,6 +60,8 @@ def test_a_missing_recording_file_is_said_in_portuguese(portuguese, window, tmp_
     text = _shown_after(before)
     assert text == f"A gravação {gone} não existe; verifique o nome do ficheiro e a pasta."
     _no_english(text)
+    assert errors.open_boxes()[-1].text() == text  # the box on screen
+    screenshot(errors.open_boxes()[-1], "pt/error_missing_recording")
     assert records.list_recordings(database) == []
 
 
@@ -140,7 +143,13 @@ def test_the_progress_of_a_real_run_is_shown_in_portuguese(portuguese, window, q
                                        "chunk_frames": 10}
     q = window.processing.queue
     details: list[str] = []
-    q.job_progress.connect(lambda _p: details.append(window.processing_view.detail.text()))
+
+    def seen(_progress) -> None:
+        details.append(window.processing_view.detail.text())
+        if len(details) == 3:
+            screenshot(window.processing_view, "pt/processing_progress")
+
+    q.job_progress.connect(seen)
     with qtbot.waitSignal(q.job_succeeded, timeout=180_000):
         window.sessions_view.process_button.click()
     said = [d.split("  \u00b7  ")[-1] for d in details if "  \u00b7  " in d]
