@@ -14,6 +14,7 @@ from __future__ import annotations
 import os
 import queue
 import threading
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -47,14 +48,11 @@ class FrameSource:
         self.path = Path(path)
         self.info: VideoInfo = probe_video(self.path)
         if start_frame < 0:
-            raise InvalidInput("The start frame must be 0 or more, not {start_frame}.",
-                               start_frame=start_frame)
+            raise InvalidInput(f"The start frame must be 0 or more, not {start_frame}.")
         if max_long_side is not None and max_long_side < 16:
-            raise InvalidInput("The long side limit must be at least 16 px, not "
-                               "{max_long_side}.",
-                               max_long_side=max_long_side)
+            raise InvalidInput(f"The long side limit must be at least 16 px, not {max_long_side}.")
         if step < 1:
-            raise InvalidInput("The analysis step must be 1 frame or more, not {step}.", step=step)
+            raise InvalidInput(f"The analysis step must be 1 frame or more, not {step}.")
         self.start_frame = int(start_frame)
         #: only frames whose index is a multiple of `step` are yielded (an analysis rate of
         #: fps / step); the others are decoded (later frames need them) but not converted
@@ -70,6 +68,8 @@ class FrameSource:
         self.decode_options = decode or DecodeOptions()
         #: frames yielded so far whose container stated no time
         self.times_missing = 0
+        #: CPU seconds the reader thread has spent (decoding, converting, scaling)
+        self.cpu_s = 0.0
         self._queue: queue.Queue[object] = queue.Queue(maxsize=max(1, int(prefetch)))
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
@@ -86,6 +86,13 @@ class FrameSource:
         return False
 
     def _read(self) -> None:
+        cpu0 = time.thread_time()
+        try:
+            self._decode_all()
+        finally:
+            self.cpu_s = time.thread_time() - cpu0
+
+    def _decode_all(self) -> None:
         from clinic_app.io.decoding import decoder_for
 
         index = self.start_frame
@@ -105,9 +112,8 @@ class FrameSource:
             if index < self.info.frame_count - FRAME_COUNT_SLACK:
                 self._put(
                     RecordingError(
-                        "{path_name} is truncated or damaged: only {index} of its "
-                        "{frame_count} frames could be read.",
-                        path_name=self.path.name, index=index, frame_count=self.info.frame_count
+                        f"{self.path.name} is truncated or damaged: only {index} of its "
+                        f"{self.info.frame_count} frames could be read."
                     )
                 )
                 return
@@ -174,9 +180,8 @@ def analysis_step(fps: float, analysis_fps: float | None) -> int:
     if analysis_fps is None or analysis_fps >= fps:
         return 1
     if not analysis_fps > 0:
-        raise InvalidInput("The analysis rate must be more than 0 frames per second, not "
-                           "{analysis_fps:g}.",
-                           analysis_fps=analysis_fps)
+        raise InvalidInput(f"The analysis rate must be more than 0 frames per second, not "
+                           f"{analysis_fps:g}.")
     import math
 
     return max(1, math.ceil(fps / analysis_fps - 1e-9))

@@ -6,6 +6,9 @@ cut only where no track is in a gap the filter may still fill (so chunked filter
 filtering the whole series), at most MAX_CUT_DELAY_FRAMES frames late, and committed only once
 the frames of the swap repair's window beyond it have been estimated too (so chunked swap
 repair equals repairing the whole series); the resume state is the one taken at the cut.
+With ProcessingOptions.estimate_ahead the estimator runs in its own thread a few frames ahead
+of this loop (clinic_app.pose.ahead); each frame then brings the estimator's state after it,
+which is what a cut stores.
 """
 
 from __future__ import annotations
@@ -124,6 +127,9 @@ class Pipeline:
         #: Frames estimated past a cut before it is committed (votes on left/right swaps).
         self.lookahead = self.swaps.window_frames
         self.pending: tuple[int, dict[str, Any]] | None = None  # (cut, loop state at the cut)
+        #: the estimator's state after the frame this loop reached, where the estimator runs
+        #: ahead of it (None: the estimator is where the loop is)
+        self._estimator_state: dict[str, Any] | None = None
         self.stored_tracks: set[int] = set()
         self.buffer: list[tuple[int, list[PersonFrame]]] = []
         #: frame -> its container time (s; NaN where the file states none), until committed
@@ -141,8 +147,10 @@ class Pipeline:
     # -- resume state --------------------------------------------------------------------
     def _loop_state(self) -> dict[str, Any]:
         """What the frame loop has learnt so far (taken at a cut, before the look-ahead)."""
+        estimator = self._estimator_state
         return {
-            "estimator": self.estimator.get_state(), "tracker": self.tracker.get_state(),
+            "estimator": self.estimator.get_state() if estimator is None else estimator,
+            "tracker": self.tracker.get_state(),
             "roles": self.roles.get_state(),
             "last_seen": {str(k): v for k, v in self.last_seen.items()},
             "statures": {str(k): [v[0], list(v[1])] for k, v in self.statures.items()},
@@ -157,9 +165,8 @@ class Pipeline:
 
     def restore(self, state: dict[str, Any]) -> None:
         if int(state.get("version", -1)) != 2 or int(state["next_frame"]) != self.run.frames_done:
-            raise InvalidInput("Run {run_id}'s saved state does not match its stored frames; "
-                               "start a new run of this recording.",
-                               run_id=self.run.id)
+            raise InvalidInput(f"Run {self.run.id}'s saved state does not match its stored frames; "
+                               "start a new run of this recording.")
         self.estimator.set_state(state["estimator"])
         self.tracker.set_state(state["tracker"])
         self.roles.set_state(state["roles"])
@@ -185,18 +192,50 @@ class Pipeline:
         return not any(gap_may_be_filled(f, next_frame, gap) for f in self.last_seen.values())
 
     def run_frames(self, source: Any) -> int:
-        """Process the source's frames; returns how many were processed in this call."""
-        full_size = (int(self.ctx.recording.width), int(self.ctx.recording.height))
-        processed = 0
+        """Process the source's frames; returns how many were processed in this call.
+
+        With the options' `estimate_ahead` the estimator runs in its own thread a few frames
+        ahead of this loop (clinic_app.pose.ahead); the results are the same either way.
+        """
+        from clinic_app.pose.ahead import EstimatesAhead, estimated_here
+
         t_est0 = dict(self.estimator.timings)
         timed = getattr(source, "timed", None)
         frames = timed(skipped=True) if timed is not None else ((i, None, f) for i, f in source)
+        ahead = None
+        if getattr(self.opts, "estimate_ahead", False):
+            ahead = EstimatesAhead(frames, self.estimator, stop_at=self.total)
+            items = iter(ahead)
+        else:
+            items = estimated_here(frames, self.estimator, self.total)
+        cpu0 = time.thread_time()
+        try:
+            processed = self._loop(items, float(source.scale), ahead is not None)
+        finally:
+            if ahead is not None:
+                ahead.close()
+                self._add("cpu estimating thread", ahead.cpu_s)
+            self._add("cpu loop thread", time.thread_time() - cpu0)
+        if self.pending is not None:
+            self.flush(*self.pending)
+            self.pending = None
+        if self.buffer:
+            self.flush(self.buffer[-1][0] + 1, self._loop_state())
+        for key, value in self.estimator.timings.items():
+            self._add(key, value - t_est0.get(key, 0.0))
+        return processed
+
+    def _loop(self, items: Any, scale: float, ahead: bool) -> int:
+        """The frames, estimated, through tracking and roles into chunks; "decode" is the time
+        this loop waited for its next frame (for a decoded one, or an estimated one ahead)."""
+        full_size = (int(self.ctx.recording.width), int(self.ctx.recording.height))
+        processed = 0
         while True:
             if self.task is not None:
                 self.task.check_cancelled()
             t0 = time.perf_counter()
             try:
-                index, time_s, frame = next(frames)
+                item = next(items)
             except StopIteration:
                 break
             except RecordingError:
@@ -206,26 +245,27 @@ class Pipeline:
                     self.flush(*self.pending)
                     self.pending = None
                 raise
-            self._add("decode", time.perf_counter() - t0)
+            index, frame = item.frame_index, item.frame
+            # here, the wait includes the estimate, which is counted as its own stage
+            self._add("decode", time.perf_counter() - t0 - (0.0 if ahead else item.seconds))
             if index >= self.total:
                 break
             if frame is None:  # left out by the analysis step: only its time is kept
-                self.times[index] = np.nan if time_s is None else float(time_s)
+                self.times[index] = np.nan if item.time_s is None else float(item.time_s)
                 continue
-            t1 = time.perf_counter()
-            people = self.estimator.estimate(frame, index)
+            self._estimator_state = item.state
             t2 = time.perf_counter()
-            people = self.tracker.update(index, people, frame)
+            people = self.tracker.update(index, item.people or [], frame)
             self.roles.observe(people, frame, index)
             for p in people:
                 self.last_seen[_tid(p)] = index
             self._observe_statures(index, people)
-            originals = [_to_original(p, source.scale) for p in people]
+            originals = [_to_original(p, scale) for p in people]
             self.roles.observe_geometry(index, originals, full_size)
             self._add("tracking", time.perf_counter() - t2)
-            self._add("estimate", t2 - t1)
+            self._add("estimate", item.seconds)
             self.buffer.append((index, originals))
-            self.times[index] = np.nan if time_s is None else float(time_s)
+            self.times[index] = np.nan if item.time_s is None else float(item.time_s)
             processed += 1
             if self.pending is None and self._may_cut(index + 1):
                 self.pending = (index + 1, self._loop_state())
@@ -234,14 +274,7 @@ class Pipeline:
                 self.pending = None
             if self.task is not None and processed % 5 == 0:
                 self.task.progress(min(1.0, (index + 1) / self.total),
-                                   "Frame {frame} of {total}", frame=index + 1, total=self.total)
-        if self.pending is not None:
-            self.flush(*self.pending)
-            self.pending = None
-        if self.buffer:
-            self.flush(self.buffer[-1][0] + 1, self._loop_state())
-        for key, value in self.estimator.timings.items():
-            self._add(key, value - t_est0.get(key, 0.0))
+                                   f"Frame {index + 1} of {self.total}")
         return processed
 
     def _observe_statures(self, index: int, people: list[PersonFrame]) -> None:
@@ -342,5 +375,4 @@ class Pipeline:
             # The fraction is of frames estimated (never going back); the message says what is
             # saved, which trails by the look-ahead.
             done = self.buffer[-1][0] + 1 if self.buffer else stop
-            self.task.progress(min(1.0, done / self.total), "Saved frames up to {stop}",
-                               stop=stop)
+            self.task.progress(min(1.0, done / self.total), f"Saved frames up to {stop}")

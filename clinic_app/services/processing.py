@@ -51,6 +51,10 @@ log = logging.getLogger(__name__)
 #: evidence the first placement has.
 DEFAULT_CHUNK_FRAMES = 240
 STAGES = ("decode", "detect", "landmarks", "tracking", "placement", "database")
+#: CPU seconds per thread of a run, also in `timings`: the frame reader's, the estimating
+#: thread's (where the estimator runs ahead; its models' worker threads are not in it) and the
+#: loop's (tracking, roles, placement, commits; and estimating where it runs in the loop)
+THREAD_CPU = ("cpu decoding thread", "cpu estimating thread", "cpu loop thread")
 
 
 def _versions(estimator: Any) -> dict[str, str]:
@@ -104,6 +108,11 @@ class ProcessingOptions:
     chunk_frames: int = DEFAULT_CHUNK_FRAMES
     #: how frames are decoded (io.decoding); whether the deblocking filter runs is a parameter
     decode: DecodeOptions = field(default_factory=DecodeOptions)
+    #: run the estimator in its own thread, frames ahead of tracking, placement and commits
+    #: (clinic_app.pose.ahead); how the work runs, not what it gives, so no run parameter.
+    #: Off by default: on two cores the models' two XNNPACK threads and the frame reader keep
+    #: both busy already, and ahead measured no faster (`bench pose --compare-ahead`)
+    estimate_ahead: bool = False
     model_dir: str | None = None  # the model folder; None: the backend's default
     #: model files chosen one by one (name -> ChosenModelFile); the others from model_dir
     model_files: dict[str, Any] = field(default_factory=dict)
@@ -121,8 +130,8 @@ class ProcessingOptions:
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(changes) - known)
         if unknown:
-            raise InvalidInput("Processing has no option {unknown!r}; known: {known}.",
-                               unknown=unknown[0], known=', '.join(sorted(known)))
+            raise InvalidInput(f"Processing has no option {unknown[0]!r}; known: "
+                               f"{', '.join(sorted(known))}.")
         base: dict[str, Any] = {
             "backend": st.backend,
             "placement": st.default_placement,
@@ -275,8 +284,7 @@ def process_recording(
         raise InvalidInput("The number of frames to process must be at least 1.")
     if opts.analysis_fps is not None and not 0 < opts.analysis_fps <= 1000:
         raise InvalidInput("The analysis rate must be more than 0 and at most 1000 frames per "
-                           "second, not {analysis_fps:g}.",
-                           analysis_fps=opts.analysis_fps)
+                           f"second, not {opts.analysis_fps:g}.")
     if opts.max_long_side is not None and not 160 <= opts.max_long_side <= 16384:
         raise InvalidInput("The processing size (long side) must be 160 to 16384 pixels, or 0 "
                            "for full resolution.")
@@ -326,15 +334,15 @@ def _process_locked(db: Database, recording_id: int, opts: ProcessingOptions,
             if run.frames_done > 0:
                 state = runs.get_resume_state(run_id)
                 if state is None:
-                    raise InvalidInput("Run {run_id} has frames but no saved state; start a "
-                                       "new run of this recording.",
-                                       run_id=run.id)
+                    raise InvalidInput(f"Run {run.id} has frames but no saved state; "
+                                       "start a new run of this recording.")
                 pipeline.restore(state)
             with FrameSource(recording.file_path, start_frame=run.frames_done,
                              max_long_side=opts.max_long_side, decode=opts.decode,
                              step=pipeline.step) as source:
                 _check_same_file(recording, source)
                 processed = pipeline.run_frames(source)
+            timings["cpu decoding thread"] = timings.get("cpu decoding thread", 0.0) + source.cpu_s
         except Cancelled:
             runs.set_status(run_id, RunStatus.CANCELLED)
             raise
@@ -347,7 +355,7 @@ def _process_locked(db: Database, recording_id: int, opts: ProcessingOptions,
         fps = processed / elapsed if elapsed > 0 and processed else None
         run = runs.set_status(run_id, RunStatus.DONE, fps_measured=fps)
         if task is not None:
-            task.progress(1.0, "Done: {frames} frames", frames=run.frames_done)
+            task.progress(1.0, f"Done: {run.frames_done} frames")
         return _fitted(db, run, task, timings) if fit_after else run
     finally:
         estimator.close()
@@ -399,8 +407,8 @@ def _check_same_file(recording: Any, source: Any) -> None:
         sha256_of(recording.file_path) != recording.sha256
     ):
         raise RecordingError(
-            "{path_name} has changed since it was imported; import the file again as a new "
-            "recording.", path_name=source.path.name
+            f"{source.path.name} has changed since it was imported; import the file again "
+            "as a new recording."
         )
 
 
@@ -429,16 +437,14 @@ def process_session(
     out: list[ProcessingRun] = []
     recs = records.list_recordings(db, session_id, include_archived=True)
     if not recs:
-        raise InvalidInput("Session {session_id} has no recordings; import one first.",
-                           session_id=session_id)
+        raise InvalidInput(f"Session {session_id} has no recordings; import one first.")
     for k, rec in enumerate(recs):
         rec_id = stored_id(rec.id)
         sub = None
         if task is not None:
 
             def forward(f: float, m: str, k: int = k, parent: TaskContext = task) -> None:
-                parent.progress((k + f) / len(recs), "Recording {number} of {count}: {message}",
-                                number=k + 1, count=len(recs), message=m)
+                parent.progress((k + f) / len(recs), f"Recording {k + 1} of {len(recs)}: {m}")
 
             sub = TaskContext(on_progress=forward,
                               _cancel=task._cancel)  # one cancel flag for the whole session

@@ -89,14 +89,29 @@ def test_sigkill_part_way_then_resume_gives_the_same_series(baseline, tmp_path) 
     db.dispose()
 
 
-def test_cancel_then_resume_gives_the_same_series(baseline, database) -> None:
+@pytest.mark.parametrize("ahead", [False, True], ids=["in-loop", "estimating-ahead"])
+def test_cancel_then_resume_gives_the_same_series(baseline, database, ahead) -> None:
+    """Also with the estimator ahead of the loop: the state stored at a cut must be the one
+    after the cut's frame, not after the frames estimated beyond it."""
     rec = add_recording(database, add_session(database), shared_file(VIDEO))
     task = TaskContext()
     task.on_progress = lambda fraction, message: task.cancel() if fraction >= 0.5 else None
     with pytest.raises(Cancelled):
-        process_recording(database, rec.id, options=options(), chunk_frames=CHUNK, task=task)
+        process_recording(database, rec.id, options=options(estimate_ahead=ahead),
+                          chunk_frames=CHUNK, task=task)
     cancelled = RunRepository(database).runs_for_recording(rec.id)[-1]
     assert cancelled.status is RunStatus.CANCELLED and 0 < cancelled.frames_done < 100
-    run = process_recording(database, rec.id, options=options(), chunk_frames=CHUNK)
+    run = process_recording(database, rec.id, options=options(estimate_ahead=ahead),
+                            chunk_frames=CHUNK)
     assert run.id == cancelled.id and run.status is RunStatus.DONE
+    assert_same_series(stored_arrays(database, run.id), baseline["arrays"])
+
+
+def test_estimating_ahead_gives_the_series_of_estimating_in_the_loop(baseline, database) -> None:
+    """The baseline called the estimator in the processing loop (the default); the same run
+    with the estimator in its own thread ahead of the loop stores exactly the same series."""
+    rec = add_recording(database, add_session(database), shared_file(VIDEO))
+    run = process_recording(database, rec.id, options=options(estimate_ahead=True),
+                            chunk_frames=CHUNK)
+    assert run.status is RunStatus.DONE and run.frames_done == 100
     assert_same_series(stored_arrays(database, run.id), baseline["arrays"])

@@ -1,0 +1,136 @@
+"""Estimating frames ahead of the loop that tracks, places and stores them.
+
+A processing run has three kinds of work per frame: decoding (FFmpeg, in the frame reader's
+thread, clinic_app.pose.video), the pose models (LiteRT), and the Python that follows them
+(tracking, roles, placement, database commits). FFmpeg and LiteRT release the interpreter
+lock while they work, so a thread that runs the estimator on frame n + 1 while the loop
+handles frame n lets the three overlap on the machine's cores, instead of the models waiting
+for the loop and the loop for the models.
+
+The estimator is still called on one frame at a time, in the file's order, by one thread, so
+what it returns is exactly what calling it in the loop returns. Its state is taken after each
+frame (`Estimated.state`), because the loop's resume state must be the estimator's state after
+the frame the loop has reached, not after the frames estimated beyond it.
+"""
+
+from __future__ import annotations
+
+import queue
+import threading
+import time
+from collections.abc import Iterable, Iterator
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from clinic_app.domain.skeleton import PersonFrame
+
+#: Frames estimated beyond the one the loop handles (each holds its frame's pixels).
+DEFAULT_DEPTH = 4
+
+_END = object()
+
+
+class Estimated(NamedTuple):
+    """One frame of the file as it leaves estimation."""
+
+    frame_index: int  # in the file, from 0
+    time_s: float | None  # container time (s), None where the file states none
+    frame: np.ndarray | None  # BGR pixels; None for a frame the analysis step leaves out
+    people: list[PersonFrame] | None  # None where the frame was not estimated
+    state: dict[str, Any] | None  # the estimator's state after this frame (ahead only)
+    seconds: float  # wall time the estimator took on this frame
+
+
+Frames = Iterable[tuple[int, float | None, np.ndarray | None]]
+
+
+def estimated_here(frames: Frames, estimator: Any, stop_at: int) -> Iterator[Estimated]:
+    """The frames estimated in the calling thread, one by one (no state: the caller's
+    estimator is where the loop is)."""
+    for index, time_s, frame in frames:
+        if frame is None or index >= stop_at:
+            yield Estimated(index, time_s, frame, None, None, 0.0)
+            if index >= stop_at:
+                return
+            continue
+        t0 = time.perf_counter()
+        people = estimator.estimate(frame, index)
+        yield Estimated(index, time_s, frame, people, None, time.perf_counter() - t0)
+
+
+class EstimatesAhead:
+    """The frames estimated in a thread of their own, up to `depth` frames ahead.
+
+    Iterate once, in the thread that consumes the results; an exception raised by the frames
+    (a damaged file) or by the estimator comes out of the iteration at the frame where it
+    happened, after every frame before it. Frames from `stop_at` on are not estimated. close()
+    (or leaving the `with` block) stops the thread; the estimator may be used again after it.
+    """
+
+    def __init__(self, frames: Frames, estimator: Any, *, stop_at: int,
+                 depth: int = DEFAULT_DEPTH) -> None:
+        self._frames = frames
+        self._estimator = estimator
+        self._stop_at = int(stop_at)
+        self._queue: queue.Queue[object] = queue.Queue(maxsize=max(1, int(depth)))
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        #: CPU seconds of the estimating thread (the models' own worker threads not included)
+        self.cpu_s = 0.0
+
+    def _put(self, item: object) -> bool:
+        while not self._stop.is_set():
+            try:
+                self._queue.put(item, timeout=0.1)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def _work(self) -> None:
+        cpu0 = time.thread_time()
+        try:
+            for item in estimated_here(self._frames, self._estimator, self._stop_at):
+                if self._stop.is_set():
+                    return
+                if item.people is not None:
+                    item = item._replace(state=self._estimator.get_state())
+                if not self._put(item):
+                    return
+            self._put(_END)
+        except BaseException as exc:  # noqa: BLE001 - handed to the consuming thread
+            self._put(exc)
+        finally:
+            self.cpu_s = time.thread_time() - cpu0
+
+    def __iter__(self) -> Iterator[Estimated]:
+        if self._thread is not None:
+            raise RuntimeError("frames estimated ahead can be iterated only once")
+        self._thread = threading.Thread(target=self._work, name="pose-ahead", daemon=True)
+        self._thread.start()
+        while True:
+            try:
+                item = self._queue.get(timeout=0.5)
+            except queue.Empty:
+                if self._thread.is_alive():
+                    continue
+                return  # closed while iterating
+            if item is _END:
+                return
+            if isinstance(item, BaseException):
+                raise item
+            assert isinstance(item, Estimated)
+            yield item
+
+    def close(self) -> None:
+        """Stop estimating and wait for the thread, so the estimator is free again."""
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=10.0)
+
+    def __enter__(self) -> EstimatesAhead:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
