@@ -5,12 +5,17 @@ long side is 640 px) through the whole service into a fresh SQLite file: decodin
 thread), detection, landmarks, tracking and roles, placement, database commits. Prints the
 frames per second and milliseconds per frame of each stage, next to the target (30 fps with
 two people on a 2-core machine). Stage times are those of the service itself (its `timings`):
-"decode" is the time the pipeline waited for a decoded frame, which the reader thread mostly
-hides; the decoder's own cost is measured apart, on the same frames.
+"wait (next frame)" is the time the processing loop waited for its next frame from the reader
+thread (with --compare-ahead, estimated too by the estimating thread ahead of it,
+clinic_app.pose.ahead: it then holds the models' time the loop did not hide). The decoder's own cost is measured apart, on the same frames. --compare-ahead
+processes the clip again with the estimator in its own thread ahead of the loop and prints
+both, with a digest of every stored array to show the results are the same.
 
 On a machine shared with other work the wall-clock figures move with the load, so the process's
 CPU time per frame (all its threads: decoding, both models, tracking, database) is printed as
-well: it moves much less, and on N idle cores the loop can at best run at N / that. The
+well: it moves much less, and on N idle cores the loop can at best run at N / that. It is
+split by thread (decoding, estimating, the loop; "other" is the rest: the models' and FFmpeg's
+own worker threads, loading the models). The
 default clip has two participants and a small bystander whom only the detector's tiles find;
 --no-tiles measures the two participants alone.
 """
@@ -54,6 +59,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--compare", action="store_true",
                         help="process the clip a second time with OpenCV decoding (the "
                         "decoding before PyAV) and print both, measured in one run")
+    parser.add_argument("--compare-ahead", action="store_true",
+                        help="process the clip a second time with the estimator in its own "
+                        "thread ahead of the processing loop (clinic_app.pose.ahead) and print "
+                        "both, measured in one run")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -78,6 +87,37 @@ def _decode_only(video: Path, max_long_side: int | None, frames: int | None,
         if frames is not None and n >= frames:
             break
     return ((time.perf_counter() - t0) / max(1, n), (time.process_time() - c0) / max(1, n))
+
+
+def series_digest(db: Any, run_id: int) -> str:
+    """sha256 of every array a run stored (raw and filtered series, in track order): equal
+    digests, equal results."""
+    import hashlib
+
+    import numpy as np
+
+    from clinic_app.persistence.repositories import SkeletonRepository
+
+    digest = hashlib.sha256()
+    repo = SkeletonRepository(db)
+    for filtered in (False, True):
+        for s in sorted(repo.load_run_series(run_id, filtered=filtered), key=lambda s: s.track_id):
+            digest.update(f"{s.track_id}:{filtered}:{s.role}".encode())
+            for array in (s.frames, s.joints_3d, s.keypoints_2d, s.confidences, s.boxes, s.valid):
+                digest.update(np.ascontiguousarray(array).tobytes())
+    return digest.hexdigest()
+
+
+def thread_cpu_ms(timings: dict[str, float], process_cpu_s: float, frames: int
+                  ) -> dict[str, float]:
+    """CPU ms per frame of each of a run's threads (services.processing.THREAD_CPU); "other"
+    is the rest of the process: the models' own worker threads, model loading, the start."""
+    from clinic_app.services.processing import THREAD_CPU
+
+    out = {name.removeprefix("cpu ").removesuffix(" thread"): 1000.0 * timings.get(name, 0.0)
+           / max(1, frames) for name in THREAD_CPU}
+    out["other"] = max(0.0, 1000.0 * process_cpu_s / max(1, frames) - sum(out.values()))
+    return out
 
 
 def scaled_copy(video: Path, long_side: int, folder: Path) -> Path:
@@ -106,7 +146,8 @@ def scaled_copy(video: Path, long_side: int, folder: Path) -> Path:
 
 def measure(video: Path, max_long_side: int | None, frames: int | None,
             chunk_frames: int, estimator: dict[str, Any] | None = None,
-            decoder: str = "pyav", analysis_fps: float | None = None) -> dict[str, Any]:
+            decoder: str = "pyav", analysis_fps: float | None = None,
+            estimate_ahead: bool = False) -> dict[str, Any]:
     import scipy.optimize  # noqa: F401 - its one-time import is not a per-frame cost
 
     from clinic_app.benchmarks.fixture import bench_recording
@@ -123,18 +164,19 @@ def measure(video: Path, max_long_side: int | None, frames: int | None,
             opts = ProcessingOptions(max_long_side=max_long_side, max_frames=frames,
                                      estimator=dict(estimator or {}),
                                      decode=DecodeOptions(decoder=decoder),
-                                     analysis_fps=analysis_fps)
+                                     analysis_fps=analysis_fps, estimate_ahead=estimate_ahead)
             t0, cpu0 = time.perf_counter(), time.process_time()
             run = process_recording(db, rec_id, options=opts, chunk_frames=chunk_frames,
                                     timings=timings)
             wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
             assert run.id is not None
             tracks = SkeletonRepository(db).tracks(run.id)
+            digest = series_digest(db, run.id)
         finally:
             db.dispose()
     n = run.frames_done
     stages = {
-        "decode (wait)": timings.get("decode", 0.0),
+        "wait (next frame)": timings.get("decode", 0.0),
         "detect": timings.get("detect", 0.0),
         "landmarks": timings.get("landmarks", 0.0),
         "pose other": max(0.0, timings.get("estimate", 0.0) - timings.get("detect", 0.0)
@@ -147,20 +189,21 @@ def measure(video: Path, max_long_side: int | None, frames: int | None,
     people = sorted((t.frames_valid for t in tracks), reverse=True)
     person_frames = sum(people)
     return {
-        "video": str(video), "frames": n, "decoder": decoder,
+        "video": str(video), "frames": n, "decoder": decoder, "estimate_ahead": estimate_ahead,
         "frame_size_long_side": max_long_side or max(int(rec.width), int(rec.height)),
         "fps_end_to_end": n / wall if wall > 0 else 0.0,
         "fps_pipeline": run.fps_measured,
         "wall_s": wall, "start_up_s": max(0.0, wall - loop),
         "ms_per_frame": {k: 1000.0 * v / max(1, n) for k, v in stages.items()},
         "cpu_ms_per_frame": 1000.0 * cpu / max(1, n),
+        "cpu_ms_per_frame_by_thread": thread_cpu_ms(timings, cpu, n),
         "landmarks_ms_per_person_frame": 1000.0 * stages["landmarks"] / max(1, person_frames),
         "estimator_options": dict(estimator or {}),
         "decode_alone_ms_per_frame": {
             name: {"wall": 1000.0 * w, "cpu": 1000.0 * c}
             for name in ("opencv", "pyav")
             for w, c in [_decode_only(video, max_long_side, frames or None, name)]},
-        "tracks_frames_valid": people,
+        "tracks_frames_valid": people, "series_sha256": digest,
         "target_fps": TARGET_FPS,
         "cpu_count": os.cpu_count(),
         "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
@@ -187,6 +230,10 @@ def run(args: argparse.Namespace) -> int:
             figures["before"] = measure(video, long_side, args.frames or None,
                                         args.chunk_frames, estimator, decoder="opencv",
                                         analysis_fps=args.analysis_fps)
+        if args.compare_ahead:
+            figures["ahead"] = measure(video, long_side, args.frames or None,
+                                       args.chunk_frames, estimator,
+                                       analysis_fps=args.analysis_fps, estimate_ahead=True)
     figures["source_video"] = str(args.video)
     figures["clip"] = ("scaled per frame in the pipeline" if args.from_full_size or
                        not args.max_long_side else f"copy written at {args.max_long_side} px")
@@ -213,18 +260,30 @@ def run(args: argparse.Namespace) -> int:
     print(f"  process CPU, all threads:   {figures['cpu_ms_per_frame']:.2f} ms per frame "
           f"(on {cpus} idle cores at best {1000.0 * cpus / figures['cpu_ms_per_frame']:.0f} fps)"
           if figures["cpu_ms_per_frame"] > 0 else "")
+    threads = "  ".join(f"{k} {v:.1f}" for k, v in figures["cpu_ms_per_frame_by_thread"].items())
+    print(f"  CPU ms per frame by thread: {threads}")
     print(f"  frames per track: {figures['tracks_frames_valid']}")
-    before = figures.get("before")
-    if before:
-        print("  before (OpenCV decoding) -> now (PyAV), the same clip in this run:")
-        print(f"    end to end     {before['fps_end_to_end']:6.1f} -> "
-              f"{figures['fps_end_to_end']:6.1f} fps")
-        print(f"    loop           {before['fps_pipeline'] or 0:6.1f} -> "
-              f"{figures['fps_pipeline'] or 0:6.1f} fps")
-        print(f"    process CPU    {before['cpu_ms_per_frame']:6.2f} -> "
-              f"{figures['cpu_ms_per_frame']:6.2f} ms per frame")
-        print(f"    decode (wait)  {before['ms_per_frame']['decode (wait)']:6.2f} -> "
-              f"{figures['ms_per_frame']['decode (wait)']:6.2f} ms per frame")
-        print(f"    frames per track {before['tracks_frames_valid']} -> "
-              f"{figures['tracks_frames_valid']}")
+    if "before" in figures:
+        _print_before_now(figures["before"], figures, "before (OpenCV decoding) -> now (PyAV)")
+    if "ahead" in figures:
+        _print_before_now(figures, figures["ahead"],
+                          "estimator in the loop (the default) -> estimating ahead")
     return 0
+
+
+def _print_before_now(before: dict[str, Any], figures: dict[str, Any], title: str) -> None:
+    print(f"  {title}, the same clip in this run:")
+    print(f"    end to end     {before['fps_end_to_end']:6.1f} -> "
+          f"{figures['fps_end_to_end']:6.1f} fps")
+    print(f"    loop           {before['fps_pipeline'] or 0:6.1f} -> "
+          f"{figures['fps_pipeline'] or 0:6.1f} fps")
+    print(f"    process CPU    {before['cpu_ms_per_frame']:6.2f} -> "
+          f"{figures['cpu_ms_per_frame']:6.2f} ms per frame")
+    for name, ms in figures["cpu_ms_per_frame_by_thread"].items():
+        print(f"      {name + ' thread':<18}{before['cpu_ms_per_frame_by_thread'][name]:6.2f} -> "
+              f"{ms:6.2f} ms CPU per frame")
+    print(f"    loop's wait    {before['ms_per_frame']['wait (next frame)']:6.2f} -> "
+          f"{figures['ms_per_frame']['wait (next frame)']:6.2f} ms per frame")
+    same = "identical" if before["series_sha256"] == figures["series_sha256"] else "DIFFERENT"
+    print(f"    stored series  {same} (frames per track {before['tracks_frames_valid']} -> "
+          f"{figures['tracks_frames_valid']})")

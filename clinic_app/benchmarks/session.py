@@ -8,7 +8,9 @@ clinic would (`process` at the processing size, two people and a bystander, ever
 committed). Prints frames per second end to end (import to the finished run), the process's
 CPU milliseconds per frame (all threads), and the projected time of one hour of such a
 recording. With --compare the same recording is processed a second time with the decoding
-before PyAV (OpenCV read + resize), in the same run, so the two are measured on the same load.
+before PyAV (OpenCV read + resize), with --compare-ahead with the estimator in its own thread
+ahead of the processing loop, in the same run, so that they are measured on the same load;
+the process's CPU is split by thread as in `bench pose`.
 
 Building the file is not timed. The default (10 minutes, 36,000 frames) takes most of an hour
 on two busy cores; --minutes 1 gives the same per-frame figures sooner.
@@ -46,6 +48,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="analyse at most this many frames per second (default: every frame)")
     parser.add_argument("--compare", action="store_true",
                         help="also process it with OpenCV decoding (the decoding before PyAV)")
+    parser.add_argument("--compare-ahead", action="store_true",
+                        help="also process it with the estimator in its own thread ahead of the "
+                        "processing loop (clinic_app.pose.ahead)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -73,9 +78,10 @@ def build_recording(clip: Path, minutes: float, folder: Path) -> tuple[Path, int
 
 
 def process_once(video: Path, max_long_side: int | None, analysis_fps: float | None,
-                 decoder: str) -> dict[str, Any]:
+                 decoder: str, estimate_ahead: bool = False) -> dict[str, Any]:
     """Import and process `video` into a fresh database; the figures of that one run."""
     from clinic_app.benchmarks.fixture import bench_recording
+    from clinic_app.benchmarks.pose import series_digest, thread_cpu_ms
     from clinic_app.io.decoding import DecodeOptions
     from clinic_app.persistence.database import open_database
     from clinic_app.persistence.repositories import SkeletonRepository
@@ -87,11 +93,14 @@ def process_once(video: Path, max_long_side: int | None, analysis_fps: float | N
             t0, cpu0 = time.perf_counter(), time.process_time()
             rec_id, rec = bench_recording(db, video)
             opts = ProcessingOptions(max_long_side=max_long_side, analysis_fps=analysis_fps,
-                                     decode=DecodeOptions(decoder=decoder))
-            run = process_recording(db, rec_id, options=opts)
+                                     decode=DecodeOptions(decoder=decoder),
+                                     estimate_ahead=estimate_ahead)
+            timings: dict[str, float] = {}
+            run = process_recording(db, rec_id, options=opts, timings=timings)
             wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
             assert run.id is not None
             person_frames = sum(t.frames_valid for t in SkeletonRepository(db).tracks(run.id))
+            digest = series_digest(db, run.id)
         finally:
             db.dispose()
         db_bytes = sum(f.stat().st_size for f in Path(tmp).glob("bench.sqlite3*"))
@@ -99,14 +108,26 @@ def process_once(video: Path, max_long_side: int | None, analysis_fps: float | N
     fps = frames / wall if wall > 0 else 0.0
     speed = fps / float(rec.fps) if rec.fps else 0.0
     return {
-        "decoder": decoder, "frames": frames, "recording_fps": float(rec.fps),
+        "decoder": decoder, "estimate_ahead": estimate_ahead, "frames": frames, "recording_fps": float(rec.fps),
         "size": [int(rec.width), int(rec.height)], "wall_s": wall,
         "fps_end_to_end": fps, "speed_x_real_time": speed,
         "cpu_ms_per_frame": 1000.0 * cpu / max(1, frames),
+        "cpu_ms_per_frame_by_thread": thread_cpu_ms(timings, cpu, frames),
+        "series_sha256": digest,
         "projected_hour_min": 60.0 / speed if speed > 0 else float("inf"),
         "person_frames": int(person_frames), "database_mb": db_bytes / 1e6,
         "analysis_step": run.parameters.get("analysis_step", 1),
     }
+
+
+def cpu_bound(r: dict[str, Any], cpus: int) -> str:
+    """The arithmetic of the target: on `cpus` idle cores a run goes at most cpus / its CPU
+    time per frame, whatever its threads; the target needs the CPU time below a budget."""
+    best = 1000.0 * cpus / r["cpu_ms_per_frame"] if r["cpu_ms_per_frame"] > 0 else 0.0
+    budget = 1000.0 * cpus / (TARGET_SPEED * r["recording_fps"]) if r["recording_fps"] else 0.0
+    return (f"on {cpus} idle cores at best {best:.0f} fps ({best / r['recording_fps']:.2f} x "
+            f"real time); {TARGET_SPEED:g} x needs at most {budget:.1f} ms CPU per frame "
+            f"of the file") if r["recording_fps"] else ""
 
 
 def run(args: argparse.Namespace) -> int:
@@ -123,9 +144,11 @@ def run(args: argparse.Namespace) -> int:
         t0 = time.perf_counter()
         video, n, rate = build_recording(args.clip, args.minutes, Path(tmp))
         figures["build_s"] = time.perf_counter() - t0
-        decoders = ["pyav"] + (["opencv"] if args.compare else [])
-        for decoder in decoders:
-            figures["runs"].append(process_once(video, long_side, args.analysis_fps, decoder))
+        variants = ([("pyav", False)] + ([("opencv", False)] if args.compare else [])
+                    + ([("pyav", True)] if args.compare_ahead else []))
+        for decoder, ahead in variants:
+            figures["runs"].append(process_once(video, long_side, args.analysis_fps, decoder,
+                                                ahead))
     figures["load_average"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None
     if args.json:
         print(json.dumps(figures, indent=2))
@@ -139,10 +162,17 @@ def run(args: argparse.Namespace) -> int:
           f"{first['analysis_step']}, {figures['cpu_count']} CPUs, load average "
           f"{figures['load_average']}")
     for r in figures["runs"]:
-        label = "PyAV (now)" if r["decoder"] == "pyav" else "OpenCV (before)"
+        label = ("OpenCV (before)" if r["decoder"] == "opencv" else "PyAV, ahead"
+                 if r["estimate_ahead"] else "PyAV (now)")
         print(f"  {label:<16} {r['fps_end_to_end']:6.1f} fps end to end "
               f"({r['speed_x_real_time']:.2f} x real time; target {TARGET_SPEED:g} x), "
               f"CPU {r['cpu_ms_per_frame']:.1f} ms/frame, one hour of this recording in "
               f"{r['projected_hour_min']:.0f} min; {r['person_frames']} person-frames, "
               f"database {r['database_mb']:.1f} MB")
+        threads = "  ".join(f"{k} {v:.1f}" for k, v in r["cpu_ms_per_frame_by_thread"].items())
+        same = ("" if r is first or r["decoder"] != first["decoder"] else
+                "; stored series " + ("identical to the first" if r["series_sha256"] ==
+                                      first["series_sha256"] else "DIFFERENT from the first"))
+        print(f"  {'':<16} CPU ms per frame by thread: {threads}{same}")
+        print(f"  {'':<16} {cpu_bound(r, figures['cpu_count'] or 1)}")
     return 0

@@ -153,6 +153,5 @@ def decoder_for(path: str | os.PathLike[str], options: DecodeOptions
     if options.decoder != "pyav":
         from clinic_app.domain.errors import InvalidInput
 
-        raise InvalidInput("Unknown video decoder {decoder!r}; use 'pyav' or 'opencv'.",
-                           decoder=options.decoder)
+        raise InvalidInput(f"Unknown video decoder {options.decoder!r}; use 'pyav' or 'opencv'.")
     return decode_pyav

@@ -67,19 +67,16 @@ def read_pose2sim_calibration(path: str | os.PathLike[str]) -> dict[str, Calibra
     p = Path(path)
     try:
         if p.is_file() and p.stat().st_size > MAX_CALIBRATION_BYTES:
-            raise InvalidInput("{p_name} is far too large for a Pose2Sim calibration.toml (a "
-                               "video?); choose the calibration file.",
-                               p_name=p.name)
+            raise InvalidInput(f"{p.name} is far too large for a Pose2Sim calibration.toml "
+                               "(a video?); choose the calibration file.")
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise InvalidInput("The calibration file {p} cannot be read: {strerror}.",
-                           p=p, strerror=exc.strerror) from exc
+        raise InvalidInput(f"The calibration file {p} cannot be read: {exc.strerror}.") from exc
     except UnicodeDecodeError:
-        raise InvalidInput("{p_name} is not a text file (a video or a picture?); choose the "
-                           "Pose2Sim calibration.toml.", p_name=p.name) from None
+        raise InvalidInput(f"{p.name} is not a text file (a video or a picture?); choose the "
+                           "Pose2Sim calibration.toml.") from None
     except tomllib.TOMLDecodeError as exc:
-        raise InvalidInput("{p_name} is not a valid TOML calibration file: {exc}.",
-                           p_name=p.name, exc=exc) from exc
+        raise InvalidInput(f"{p.name} is not a valid TOML calibration file: {exc}.") from exc
     cameras: dict[str, CalibratedCamera] = {}
     for key, table in data.items():
         if not isinstance(table, dict) or "matrix" not in table:
@@ -92,18 +89,15 @@ def read_pose2sim_calibration(path: str | os.PathLike[str]) -> dict[str, Calibra
             tvec = np.asarray(table["translation"], dtype=np.float64).reshape(3)
         except (KeyError, ValueError, TypeError, OverflowError) as exc:
             raise InvalidInput(
-                "{p_name}: camera [{key}] lacks a usable size, matrix, rotation or translation.",
-                p_name=p.name, key=key
+                f"{p.name}: camera [{key}] lacks a usable size, matrix, rotation or translation."
             ) from exc
         if table.get("fisheye"):
-            raise InvalidInput("{p_name}: camera [{key}] is a fisheye lens, which is not "
-                               "supported.", p_name=p.name, key=key)
+            raise InvalidInput(f"{p.name}: camera [{key}] is a fisheye lens, which is not supported.")
         intr = CameraIntrinsics(float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]),
                                 width, height)
         cameras[str(table.get("name", key))] = CalibratedCamera(
             str(table.get("name", key)), intr, dist, _rodrigues(rvec), tvec
         )
     if not cameras:
-        raise InvalidInput("{p_name} describes no camera (no table with a 'matrix').",
-                           p_name=p.name)
+        raise InvalidInput(f"{p.name} describes no camera (no table with a 'matrix').")
     return cameras

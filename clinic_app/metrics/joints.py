@@ -63,7 +63,7 @@ def joint_index(convention: str) -> JointIndex:
                 break
         else:
             raise InvalidInput(
-                "The {conv_name} skeleton has no {name}, which the motor-skill measures need.",
-                conv_name=conv.name, name=name.replace('_', ' ')
+                f"The {conv.name} skeleton has no {name.replace('_', ' ')}, which the "
+                "motor-skill measures need."
             )
     return JointIndex(convention=conv.name, index=index)

@@ -67,9 +67,8 @@ def merge_role(series: Sequence[SkeletonSeries], role: str) -> PersonTrack | Non
     conventions = {s.convention for s in mine}
     if len(conventions) > 1:
         raise InvalidInput(
-            "The {role}'s tracks of this run use different skeletons ({conventions}); process "
-            "the recording again with one backend.",
-            role=role, conventions=', '.join(sorted(conventions))
+            f"The {role}'s tracks of this run use different skeletons "
+            f"({', '.join(sorted(conventions))}); process the recording again with one backend."
         )
     frames, score, owner, rows = [], [], [], []
     for k, s in enumerate(mine):

@@ -22,9 +22,8 @@ def code(value: Any) -> str:
     text = str(value or "").strip()
     if not _CODE.match(text):
         raise InvalidInput(
-            "The patient code {text!r} is not valid: use 1 to 32 letters, digits, '-', '_' or "
-            "'.', starting with a letter or digit (a pseudonym such as C017, never a name).",
-            text=text
+            f"The patient code {text!r} is not valid: use 1 to 32 letters, digits, '-', '_' or "
+            "'.', starting with a letter or digit (a pseudonym such as C017, never a name)."
         )
     return text
 
@@ -40,9 +39,9 @@ def new_code(value: Any) -> str:
     text = str(value or "").strip()
     if len(text) > 16 or not _NEW_CODE.match(text) or _WORDLIKE.search(text):
         raise InvalidInput(
-            "The patient code {text!r} is not a pseudonym this clinic accepts: use 1 to 16 "
+            f"The patient code {text[:40]!r} is not a pseudonym this clinic accepts: use 1 to 16 "
             "capital letters and digits, in groups joined by dashes (for example C017 or "
-            "T-PJ): a pseudonym, never a name.", text=text[:40]
+            "T-PJ): a pseudonym, never a name."
         )
     return text
 
@@ -52,8 +51,7 @@ def role(value: Any) -> Role:
         return Role(str(value).strip().lower())
     except ValueError:
         raise InvalidInput(
-            "The role {value!r} is not known: use {role}.",
-            value=value, role=' or '.join(r.value for r in Role)
+            f"The role {value!r} is not known: use {' or '.join(r.value for r in Role)}."
         ) from None
 
 
@@ -64,8 +62,7 @@ def sex(value: Any) -> Sex | None:
         return Sex(str(value).strip().lower())
     except ValueError:
         raise InvalidInput(
-            "The sex {value!r} is not known: use {sex} or leave it out.",
-            value=value, sex=', '.join(s.value for s in Sex)
+            f"The sex {value!r} is not known: use {', '.join(s.value for s in Sex)} or leave it out."
         ) from None
 
 
@@ -74,8 +71,8 @@ def height_source(value: Any) -> HeightSource:
         return HeightSource(str(value).strip().lower())
     except ValueError:
         raise InvalidInput(
-            "The height source {value!r} is not known: use {heightsource}.",
-            value=value, heightsource=' or '.join(s.value for s in HeightSource)
+            f"The height source {value!r} is not known: use "
+            f"{' or '.join(s.value for s in HeightSource)}."
         ) from None
 
 
@@ -92,14 +89,12 @@ def past_date(value: Any, what: str) -> dt.date:
             value = dt.date.fromisoformat(value.strip())
         except ValueError:
             raise InvalidInput(
-                "The {what} {value!r} is not a date; write it as YYYY-MM-DD, e.g. 2026-03-14.",
-                what=what, value=value
+                f"The {what} {value!r} is not a date; write it as YYYY-MM-DD, e.g. 2026-03-14."
             ) from None
     if not isinstance(value, dt.date):
-        raise InvalidInput("The {what} must be a date (YYYY-MM-DD).", what=what)
+        raise InvalidInput(f"The {what} must be a date (YYYY-MM-DD).")
     if value > today():
-        raise InvalidInput("The {what} {value} is in the future; check the date.",
-                           what=what, value=value.isoformat())
+        raise InvalidInput(f"The {what} {value.isoformat()} is in the future; check the date.")
     return value
 
 
@@ -111,12 +106,11 @@ def birth_year_month(value: Any) -> str | None:
     match = _YEAR_MONTH.match(text)
     if not match or not 1 <= int(match.group(2)) <= 12 or int(match.group(1)) < 1900:
         raise InvalidInput(
-            "The birth month {text!r} is not valid; write year and month as YYYY-MM, e.g. "
-            "2019-04.", text=text
+            f"The birth month {text!r} is not valid; write year and month as YYYY-MM, e.g. 2019-04."
         )
     now = today()
     if (int(match.group(1)), int(match.group(2))) > (now.year, now.month):
-        raise InvalidInput("The birth month {text} is in the future; check the date.", text=text)
+        raise InvalidInput(f"The birth month {text} is in the future; check the date.")
     return text
 
 
@@ -137,10 +131,8 @@ def text(value: Any, what: str, max_len: int) -> str:
     cannot store one, and no keyboard types one: it comes from a pasted binary)."""
     result = "" if value is None else str(value)
     if len(result) > max_len:
-        raise InvalidInput("The {what} is too long ({result} characters; at most {max_len}).",
-                           what=what, result=len(result), max_len=max_len)
+        raise InvalidInput(f"The {what} is too long ({len(result)} characters; at most {max_len}).")
     if "\x00" in result:
-        raise InvalidInput("The {what} holds a NUL character (from pasted binary data); type "
-                           "or paste it again as plain text.",
-                           what=what)
+        raise InvalidInput(f"The {what} holds a NUL character (from pasted binary data); type "
+                           "or paste it again as plain text.")
     return result
