@@ -19,6 +19,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         help="start this many seconds into the recording (default: its start)")
     parser.add_argument("--to", dest="end", metavar="SECONDS", type=float,
                         help="end this many seconds into the recording (default: its end)")
+    parser.add_argument("--lang", choices=("en", "pt"), default="en",
+                        help="the language of the words drawn (roles, time, date): English or "
+                             "European Portuguese")
     parser.add_argument("--smoothed", action="store_true", help="draw the smoothed skeletons")
     parser.add_argument("--show-faces", action="store_true",
                         help="do not pixelate faces (only for people who agreed to be shown)")
@@ -47,7 +50,8 @@ def run(args: argparse.Namespace) -> int:
 
     done = export_video(db, run_id, args.output, start_s=args.start, end_s=args.end,
                         hide_faces=not args.show_faces, filtered=args.smoothed,
-                        overwrite=args.overwrite, task=TaskContext(on_progress=progress))
+                        overwrite=args.overwrite, task=TaskContext(on_progress=progress),
+                        lang=args.lang)
     faces = "faces pixelated" if done.faces_hidden else "faces shown"
     print(f"Wrote {done.frames} frames ({clock(done.start_s)}-{clock(done.end_s)}, "
           f"{done.width}\u00d7{done.height}, {faces}) to {done.path}.")

@@ -70,6 +70,6 @@ def camera_kind(name: str | None) -> CameraKind:
     """The kind by name (None: the default kind); InvalidInput listing the kinds otherwise."""
     key = (name or DEFAULT_CAMERA_KIND).strip().lower()
     if key not in CAMERA_KINDS:
-        raise InvalidInput(f"Unknown camera kind {name!r}; choose one of "
-                           f"{', '.join(CAMERA_KINDS)}.")
+        raise InvalidInput("Unknown camera kind {name!r}; choose one of {camera_kinds}.",
+                           name=name, camera_kinds=', '.join(CAMERA_KINDS))
     return CAMERA_KINDS[key]

@@ -3,9 +3,19 @@
 `ClinicError.user_message` is what the GUI shows and the CLI prints; `details` holds the
 technical part (folded away in the GUI, printed with --verbose on the command line).
 `exit_code` is the command line's: 2 for bad input the user can fix, 1 otherwise.
+
+The sentence is raised as an English template and its fields,
+`NotFound("There is no patient {code}.", code=code)`: `user_message` is the template filled in
+(a domain.sentence.Sentence: what the command line prints, in English), while `template` and
+`fields` let a window in another language translate the sentence where it shows it
+(gui.i18n.sentence_text, through the one catalogue keyed by the English template). The core
+itself stays language-free; tests/test_core_sentences.py collects every template raised in
+clinic_app and checks that the catalogue holds each with the same fields.
 """
 
 from __future__ import annotations
+
+from clinic_app.domain.sentence import Sentence
 
 
 class ClinicError(Exception):
@@ -13,9 +23,12 @@ class ClinicError(Exception):
 
     exit_code = 1
 
-    def __init__(self, user_message: str, *, details: str | None = None) -> None:
-        super().__init__(user_message)
-        self.user_message = user_message
+    def __init__(self, template: str, *, details: str | None = None, **fields: object) -> None:
+        message = Sentence(template, **fields)
+        super().__init__(message)
+        self.user_message: str = message
+        self.template = template
+        self.fields: dict[str, object] = message.fields
         self.details = details
 
 

@@ -8,7 +8,7 @@ from clinic_app.domain.errors import InvalidInput
 def stored_id(value: int | None, what: str = "record") -> int:
     """The id of a record read from the database (never None there); refuses an unsaved one."""
     if value is None:
-        raise InvalidInput(f"This {what} has not been saved yet.")
+        raise InvalidInput("This {what} has not been saved yet.", what=what)
     return int(value)
 
 
@@ -26,9 +26,10 @@ def parse_record_id(text: str, what: str = "id") -> int:
     try:
         value = int(cleaned, 10)
     except ValueError:
-        raise InvalidInput(f"The {what} {text[:40]!r} is not a number; give the number shown "
-                           "in the list (e.g. 12).") from None
+        raise InvalidInput("The {what} {text!r} is not a number; give the number shown in the "
+                           "list (e.g. 12).", what=what, text=text[:40]) from None
     if not 1 <= value <= MAX_ID:
-        raise InvalidInput(f"The {what} {cleaned[:40]} is out of range: ids are whole numbers "
-                           f"from 1 to {MAX_ID}. No record has it.")
+        raise InvalidInput("The {what} {cleaned} is out of range: ids are whole numbers from 1 "
+                           "to {max_id}. No record has it.",
+                           what=what, cleaned=cleaned[:40], max_id=MAX_ID)
     return value

@@ -67,12 +67,15 @@ def check_height_m(value: object, *, advice: str = "give the standing height in 
     try:
         h = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
-        raise InvalidInput(f"The height {value!r} is not a number; {advice}.") from None
+        raise InvalidInput("The height {value!r} is not a number; {advice}.",
+                           value=value, advice=advice) from None
     if not math.isfinite(h) or not MIN_HEIGHT_M <= h <= MAX_HEIGHT_M:
-        hint = " (it looks like centimetres: divide by 100)" if 100 * MIN_HEIGHT_M <= h <= 100 * MAX_HEIGHT_M else ""
+        hint = (" (it looks like centimetres: divide by 100)"
+                if 100 * MIN_HEIGHT_M <= h <= 100 * MAX_HEIGHT_M else "")
         raise InvalidInput(
-            f"A height of {h:g} m is outside the accepted {MIN_HEIGHT_M:.2f}-{MAX_HEIGHT_M:.2f} m{hint}; "
-            f"{advice}."
+            "A height of {h:g} m is outside the accepted {min_height_m:.2f}-{max_height_m:.2f} "
+            "m{hint}; {advice}.",
+            h=h, min_height_m=MIN_HEIGHT_M, max_height_m=MAX_HEIGHT_M, hint=hint, advice=advice
         )
     return h
 

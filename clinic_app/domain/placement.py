@@ -31,8 +31,9 @@ def placement_method(value: object) -> PlacementMethod:
     try:
         return PlacementMethod(str(value))
     except ValueError:
-        raise InvalidInput(f"Unknown placement method {value!r}; choose one of "
-                           f"{', '.join(m.value for m in PlacementMethod)}.") from None
+        raise InvalidInput("Unknown placement method {value!r}; choose one of "
+                           "{placementmethod}.",
+                           value=value, placementmethod=', '.join(m.value for m in PlacementMethod)) from None
 
 
 @dataclass(frozen=True)
@@ -61,8 +62,8 @@ class PlacementSpec:
     def __post_init__(self) -> None:
         object.__setattr__(self, "method", placement_method(self.method))
         if self.focal_source is not None and self.focal_source not in FOCAL_SOURCES:
-            raise InvalidInput(f"A focal model comes from {', '.join(FOCAL_SOURCES)}, "
-                               f"not {self.focal_source!r}.")
+            raise InvalidInput("A focal model comes from {focal_sources}, not {focal_source!r}.",
+                               focal_sources=', '.join(FOCAL_SOURCES), focal_source=self.focal_source)
 
     @property
     def camera_calibrated(self) -> bool:

@@ -36,7 +36,8 @@ class TrackRole(enum.StrEnum):
             return cls(str(value).strip().lower())
         except ValueError:
             names = ", ".join(r.value for r in cls)
-            raise InvalidInput(f"A person's role must be one of {names}, not {value!r}.") from None
+            raise InvalidInput("A person's role must be one of {names}, not {value!r}.",
+                               names=names, value=value) from None
 
 
 class RoleCue(enum.StrEnum):

@@ -11,6 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from clinic_app.domain.errors import Cancelled
+from clinic_app.domain.sentence import Sentence
 
 
 @dataclass
@@ -26,8 +27,12 @@ class TaskContext:
     fraction: float = 0.0
     message: str = ""
 
-    def progress(self, fraction: float, message: str = "") -> None:
+    def progress(self, fraction: float, message: str = "", /, **fields: object) -> None:
+        """`message` is an English template filled with `fields` (a domain.sentence.Sentence,
+        so that a window can translate it; the command line prints the English)."""
         self.fraction = min(1.0, max(0.0, float(fraction)))
+        if fields or (message and not isinstance(message, Sentence)):
+            message = Sentence(message, **fields)
         self.message = message
         if self.on_progress is not None:
             self.on_progress(self.fraction, message)

@@ -84,7 +84,8 @@ def proportions_for(height_m: float) -> BodyProportions:
     """Bone lengths for a person of stature `height_m` (child proportions below ~1.6 m)."""
     if not (0.5 <= float(height_m) <= 2.5):
         raise InvalidInput(
-            f"A stature of {float(height_m):.2f} m cannot be fitted; enter the height in metres."
+            "A stature of {height_m:.2f} m cannot be fitted; enter the height in metres.",
+            height_m=float(height_m)
         )
     leg, head = child_factors(float(height_m))
     frac = dict(ADULT_FRACTIONS)

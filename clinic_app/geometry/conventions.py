@@ -110,7 +110,8 @@ class JointConvention:
             return self._keys[normalise_name(name)]  # type: ignore[attr-defined]
         except KeyError:
             raise InvalidInput(
-                f"The joint '{name}' is not part of the {self.name} skeleton.",
+                "The joint '{name}' is not part of the {name2} skeleton.",
+                name=name, name2=self.name,
                 details=f"joints: {', '.join(self.joints)}",
             ) from None
 
@@ -380,7 +381,7 @@ def get_convention(name: str | JointConvention) -> JointConvention:
         return _CONVENTIONS[name]
     except KeyError:
         raise InvalidInput(
-            f"Unknown skeleton convention '{name}'.",
+            "Unknown skeleton convention '{name}'.", name=name,
             details=f"known: {', '.join(_CONVENTIONS)}",
         ) from None
 
@@ -394,8 +395,8 @@ def to_common(joints: np.ndarray, src: str | JointConvention) -> np.ndarray:
     joints = np.asarray(joints, dtype=np.float64)
     if joints.shape[-2] != conv.num_joints:
         raise InvalidInput(
-            f"A {conv.name} skeleton has {conv.num_joints} joints, but this one has "
-            f"{joints.shape[-2]}.",
+            "A {conv_name} skeleton has {num_joints} joints, but this one has {shape}.",
+            conv_name=conv.name, num_joints=conv.num_joints, shape=joints.shape[-2],
         )
     gather = conv.common_gather()
     # NaN-propagating mean over each row's (tiled) sources: a NaN source gives a NaN joint

@@ -79,18 +79,18 @@ def _validated(
     h, f, z = (np.asarray(a, dtype=np.float64).reshape(-1) for a in (heights_m, focal_px, depths_m))
     if not (h.shape == f.shape == z.shape):
         raise FittingError(
-            "The focal model needs one height, one focal length and one depth per sample; "
-            f"got {h.size}, {f.size} and {z.size}."
+            "The focal model needs one height, one focal length and one depth per sample; got "
+            "{size}, {size2} and {size3}.", size=h.size, size2=f.size, size3=z.size
         )
     for name, arr in (("height", h), ("focal length", f), ("depth", z)):
         if not np.isfinite(arr).all():
             raise FittingError(
-                f"A calibration sample has no {name} (NaN); remove it and fit again."
+                "A calibration sample has no {name} (NaN); remove it and fit again.", name=name
             )
         if (arr <= 0).any():
             raise FittingError(
-                f"Every calibration sample needs a positive {name}; "
-                f"sample {int(np.flatnonzero(arr <= 0)[0]) + 1} has {arr[arr <= 0][0]:g}."
+                "Every calibration sample needs a positive {name}; sample {np} has {arr:g}.",
+                name=name, np=int(np.flatnonzero(arr <= 0)[0]) + 1, arr=arr[arr <= 0][0]
             )
     if np.unique(h).size < 2:
         raise FittingError(
@@ -131,7 +131,7 @@ def fit_focal_line(
     the least-median-of-squares proposal (Rousseeuw's scale), at least 1e-6 of the median f.
     """
     if loss not in ("weighted", "plain"):
-        raise FittingError(f"Unknown RANSAC loss '{loss}'; use 'weighted' or 'plain'.")
+        raise FittingError("Unknown RANSAC loss '{loss}'; use 'weighted' or 'plain'.", loss=loss)
     h, f, z = _validated(heights_m, focal_px, depths_m)
     n = h.size
     w = depth_weights(z) if loss == "weighted" else np.ones(n)
@@ -156,7 +156,8 @@ def fit_focal_line(
     else:
         if not threshold_px > 0:
             raise FittingError(
-                f"The RANSAC threshold must be a positive number of pixels, not {threshold_px}."
+                "The RANSAC threshold must be a positive number of pixels, not {threshold_px}.",
+                threshold_px=threshold_px
             )
         threshold = float(threshold_px)
 
@@ -226,15 +227,16 @@ def focal_model_from_intrinsics(
     f_cam, h_body = float(focal_px_camera), float(body_stature_m)
     if not (np.isfinite(f_cam) and f_cam > 0):
         raise FittingError(
-            f"The camera's focal length must be a positive number of pixels, not {focal_px_camera}."
+            "The camera's focal length must be a positive number of pixels, not "
+            "{focal_px_camera}.", focal_px_camera=focal_px_camera
         )
     if not (np.isfinite(h_body) and 0.3 < h_body < 3.0):
         raise FittingError(
-            f"The body stature of the pose model must be a plausible height in metres, "
-            f"not {body_stature_m}."
+            "The body stature of the pose model must be a plausible height in metres, not "
+            "{body_stature_m}.", body_stature_m=body_stature_m
         )
     if not (np.isfinite(mu) and mu > 0):
-        raise FittingError(f"mu must be a positive number, not {mu}.")
+        raise FittingError("mu must be a positive number, not {mu}.", mu=mu)
     return FocalModel(
         id=None,
         name=name,

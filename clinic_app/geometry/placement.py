@@ -143,8 +143,8 @@ class Placer(Protocol):
 def _check_heights(people: Sequence[PersonFrame], heights_m: Sequence[float | None]) -> None:
     if len(heights_m) != len(people):
         raise InvalidInput(
-            f"Placement needs one height (or None) per person: {len(people)} people, "
-            f"{len(heights_m)} heights."
+            "Placement needs one height (or None) per person: {people} people, {heights_m} "
+            "heights.", people=len(people), heights_m=len(heights_m)
         )
     for h in heights_m:
         if h is not None:
@@ -406,11 +406,11 @@ def make_placer(
         m = PlacementMethod(str(method))
     except ValueError:
         raise InvalidInput(
-            f"Unknown placement method '{method}'; choose one of "
-            f"{', '.join(p.value for p in PlacementMethod)}."
+            "Unknown placement method '{method}'; choose one of {placementmethod}.",
+            method=method, placementmethod=', '.join(p.value for p in PlacementMethod)
         ) from None
     if not (mu > 0):
-        raise InvalidInput(f"The CRMH depth factor mu must be positive, not {mu}.")
+        raise InvalidInput("The CRMH depth factor mu must be positive, not {mu}.", mu=mu)
     if m is PlacementMethod.CRMH:
         if focal_px is None or not np.isfinite(focal_px) or focal_px <= 0:
             raise InvalidInput(
@@ -434,9 +434,9 @@ def make_placer(
         )  # fmt: skip
     if intrinsics is None:
         raise InvalidInput(
-            f"{'Fitted' if m is PlacementMethod.FITTED else 'Metric-height'} placement needs the "
-            "camera's intrinsics; calibrate the camera (checkerboard) or enter its factory "
-            "values first."
+            "{value} placement needs the camera's intrinsics; calibrate the camera "
+            "(checkerboard) or enter its factory values first.",
+            value='Fitted' if m is PlacementMethod.FITTED else 'Metric-height'
         )
     if intrinsics.fx <= 0 or intrinsics.fy <= 0:
         raise InvalidInput("The camera's focal lengths must be positive pixels.")

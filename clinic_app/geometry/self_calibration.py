@@ -298,9 +298,10 @@ def fit_camera_from_people(obs: StandingObservations, image_size: tuple[int, int
                                obs.group[ok])
     if len(obs) < MIN_OBSERVATIONS:
         raise FittingError(
-            f"Only {len(obs)} frames show a person of known height standing upright with both "
-            f"feet in view; at least {MIN_OBSERVATIONS} are needed to calibrate the camera from "
-            "the people. Record people standing and walking, or calibrate with a checkerboard.")
+            "Only {obs} frames show a person of known height standing upright with both feet "
+            "in view; at least {min_observations} are needed to calibrate the camera from the "
+            "people. Record people standing and walking, or calibrate with a checkerboard.",
+            obs=len(obs), min_observations=MIN_OBSERVATIONS)
     w, h = image_size
     centre = (w / 2.0, h / 2.0)
     prior = (math.log(prior_focal_px), float(prior_sd_log))
@@ -332,10 +333,11 @@ def fit_camera_from_people(obs: StandingObservations, image_size: tuple[int, int
     if not (PLAUSIBLE_HEIGHT_M[0] <= height <= PLAUSIBLE_HEIGHT_M[1] and -30 <= pitch <= 80
             and abs(roll) <= 30 and prior_focal_px / 3 <= f <= 3 * prior_focal_px):
         raise FittingError(
-            f"The people's heights do not fit one plausible camera (focal length {f:.0f} px, "
-            f"{height:.2f} m above the floor, tilted {pitch:.0f}°, rolled {roll:.0f}°). Check "
+            "The people's heights do not fit one plausible camera (focal length {f:.0f} px, "
+            "{height:.2f} m above the floor, tilted {pitch:.0f}°, rolled {roll:.0f}°). Check "
             "that the child and the therapist have the right roles and heights, or calibrate "
-            "the camera with a checkerboard.")
+            "the camera with a checkerboard.",
+            f=f, height=height, pitch=pitch, roll=roll)
     return CameraPose(
         focal_px=f, height_m=float(x[3]), pitch_deg=math.degrees(x[1]),
         roll_deg=math.degrees(x[2]), focal_sd_px=float(f * sd[0]), height_sd_m=float(sd[3]),

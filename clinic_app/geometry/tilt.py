@@ -49,8 +49,8 @@ def _line_fit(z: np.ndarray, dy: np.ndarray, what: str) -> TiltCorrection:
     z, dy = z[ok], dy[ok]
     if z.size < 2 or np.ptp(z) < 0.05:
         raise FittingError(
-            f"The tilt correction needs {what} spread over at least 5 cm of depth; "
-            "use frames where the person walks towards or away from the camera."
+            "The tilt correction needs {what} spread over at least 5 cm of depth; use frames "
+            "where the person walks towards or away from the camera.", what=what
         )
     A = np.stack([z, np.ones_like(z)], -1)
     (slope, offset), *_ = np.linalg.lstsq(A, dy, rcond=None)

@@ -19,7 +19,7 @@ from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.skeleton import PersonFrame
 from clinic_app.gui.calibration_view import CalibrationView
 from clinic_app.gui.errors import show_error
-from clinic_app.gui.i18n import number, tr
+from clinic_app.gui.i18n import error_text, number, tr
 from clinic_app.gui.video_frames import VideoFrames
 from clinic_app.gui.video_view import Overlay2D
 from clinic_app.gui.worker import TaskHandle, run_task
@@ -195,7 +195,7 @@ class CalibrationController(QObject):
         try:
             s = self.add_sample(v.person.currentIndex(), v.height_m.value(), v.depth_m.value(), label)
         except ClinicError as exc:
-            v.sample_status.setText(exc.user_message)
+            v.sample_status.setText(error_text(exc))
             return
         v.sample_status.setText(tr("Sample added: f = {focal} px for {height} m at {depth} m.",
                                    focal=number(s.focal_px, 1), height=number(s.height_m, 2),
@@ -221,7 +221,7 @@ class CalibrationController(QObject):
         try:
             fit = cal.fit_samples(self.samples, loss=v.loss.currentData())
         except ClinicError as exc:
-            v.fit_result.setText(exc.user_message)
+            v.fit_result.setText(error_text(exc))
             v.save_button.setEnabled(False)
             return None
         self.fit = fit
@@ -270,7 +270,7 @@ class CalibrationController(QObject):
             res = cal.checkerboard_intrinsics(images, (v.board_cols.value(), v.board_rows.value()),
                                               v.square_mm.value() / 1000.0)
         except ClinicError as exc:
-            v.intrinsics_status.setText(exc.user_message)
+            v.intrinsics_status.setText(error_text(exc))
             return None
         self.intrinsics = res
         k = res.intrinsics
@@ -293,7 +293,7 @@ class CalibrationController(QObject):
             cam = records.add_camera(self.db, v.cam_name.text(), width=k.width, height=k.height,
                                      intrinsics=k, distortion=dist)
         except ClinicError as exc:
-            v.intrinsics_status.setText(exc.user_message)
+            v.intrinsics_status.setText(error_text(exc))
             return None
         except Exception as exc:  # noqa: BLE001
             show_error(v, exc)

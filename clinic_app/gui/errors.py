@@ -20,7 +20,7 @@ from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtWidgets import QApplication, QDialog, QMessageBox, QWidget
 
 from clinic_app.domain.errors import Cancelled, ClinicError
-from clinic_app.gui.i18n import N_, name_buttons, tr
+from clinic_app.gui.i18n import N_, error_text, name_buttons, tr
 
 log = logging.getLogger(__name__)
 
@@ -33,9 +33,9 @@ APP_TITLE = N_("Clinic app")
 
 
 def describe(exc: BaseException, log_file: Path | str | None = None) -> tuple[str, str]:
-    """(sentence for the user, technical details) for any exception."""
+    """(sentence for the user in the window's language, technical details) for any exception."""
     if isinstance(exc, ClinicError):
-        return exc.user_message, exc.details or ""
+        return error_text(exc), exc.details or ""
     details = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
     return tr(UNEXPECTED, log=log_file or tr("(no log file)")), details
 
@@ -86,7 +86,7 @@ def accept_when_done(dialog: QDialog, action: Callable[[], object]) -> None:
     try:
         action()
     except ClinicError as exc:
-        dialog.error.setText(exc.user_message)  # type: ignore[attr-defined]
+        dialog.error.setText(error_text(exc))  # type: ignore[attr-defined]
         return
     except Exception as exc:  # noqa: BLE001 - shown to the user, never a silent failure
         show_error(dialog, exc)

@@ -1,11 +1,12 @@
 """The window's words in English or European Portuguese: one catalogue, keyed by the English.
 
 Every text the GUI shows goes through `tr("English text", **fields)`; in Portuguese the
-catalogue (gui.catalogue_pt) gives the translation, whose `{fields}` are filled the same way.
-Keying by the English text (as gettext does) keeps the source readable and lets a test check
-that every `tr` in the GUI has a translation. Words that come from the Qt-free core (the
-processing states, a progress message) are translated by `known`, which leaves a text the
-catalogue does not hold as it is.
+catalogue (clinic_app.language, shared with the core's sentences and the video export) gives
+the translation, whose `{fields}` are filled the same way. Keying by the English text (as
+gettext does) keeps the source readable and lets a test check that every `tr` in the GUI has a
+translation. Sentences that come from the Qt-free core (an error's `user_message`, a progress
+message: domain.sentence.Sentence, which keeps its English template and fields) are
+translated by `sentence_text`; single words the core stores (a state, a sex) by `known`.
 
 The language is a setting (services.settings.AppSettings.language), applied at start by
 `apply_language`, which also sets Qt's locale (decimal commas in spin boxes, Portuguese month
@@ -19,14 +20,13 @@ import datetime as dt
 import logging
 from typing import Any, TypeVar
 
-from clinic_app.gui.catalogue_pt import PT
+from clinic_app import language as catalogues
 
 log = logging.getLogger(__name__)
 
 #: (code, the language's name in itself), as Settings offers them
 LANGUAGES: tuple[tuple[str, str], ...] = (("en", "English"), ("pt", "Português (Portugal)"))
 
-_CATALOGUES: dict[str, dict[str, str]] = {"pt": PT}
 _current = ["en"]
 
 
@@ -44,7 +44,8 @@ def language() -> str:
 
 def tr(source: str, /, **fields: object) -> str:
     """`source` (English) in the current language, with `fields` filled in."""
-    text = _CATALOGUES[_current[0]].get(source, source) if _current[0] != "en" else source
+    text = catalogues.catalogue(_current[0]).get(source, source) if _current[0] != "en" \
+        else source
     return text.format(**fields) if fields else text
 
 
@@ -55,17 +56,34 @@ def N_(source: str) -> str:  # noqa: N802 - gettext's name for it
 
 
 def known(text: str) -> str:
-    """A text from the core (a state, a progress message) in the current language where the
+    """A word or text from the core (a state, a sex) in the current language where the
     catalogue holds it; otherwise as it is."""
-    return tr(text) if text in PT else text
+    return sentence_text(text)
+
+
+def sentence_text(text: str) -> str:
+    """A sentence from the core in the current language: a domain.sentence.Sentence (an
+    error's `user_message`, a progress message) through its English template, its fields
+    filled the same way (numbers with a decimal comma, a field that is itself a known word
+    translated too); a text the catalogue does not hold stays as it is."""
+    return catalogues.translate(_current[0], text)
+
+
+def error_text(exc: BaseException) -> str:
+    """A ClinicError's sentence in the current language."""
+    from clinic_app.domain.errors import ClinicError
+
+    if isinstance(exc, ClinicError):
+        return catalogues.translate(_current[0], exc.template, **exc.fields)
+    return str(exc)
 
 
 def core_message(text: str) -> str:
-    """A progress message or a reason from the core (often with numbers in it): translated
-    where the catalogue holds it; in another language than English an unknown one is left out
-    ("") rather than shown in English among translated words."""
-    if _current[0] == "en" or text in _CATALOGUES[_current[0]]:
-        return tr(text)
+    """A progress message or a reason from the core: translated where the catalogue holds it;
+    in another language than English an unknown one is left out ("") rather than shown in
+    English among translated words (tests/test_core_sentences.py keeps there being none)."""
+    if catalogues.has(_current[0], text):
+        return sentence_text(text)
     return ""
 
 

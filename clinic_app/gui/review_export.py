@@ -12,7 +12,7 @@ from PySide6.QtCore import QObject, Signal
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.timecode import clock
 from clinic_app.gui.errors import show_error
-from clinic_app.gui.i18n import core_message, percent, tr
+from clinic_app.gui.i18n import core_message, language, percent, tr
 from clinic_app.gui.worker import TaskHandle, run_task
 
 if TYPE_CHECKING:
@@ -55,12 +55,13 @@ class VideoExporter(QObject):
             overwrite = True  # the save dialog has asked before replacing a file
         from clinic_app.services.video_export import export_video
 
-        db, run_id, hide = r.db, r.run_id, v.hide_faces_box.isChecked()
+        db, run_id, hide, lang = r.db, r.run_id, v.hide_faces_box.isChecked(), language()
         filtered = v.filtered_box.isChecked()
 
         def work(task: Any) -> Any:
             return export_video(db, run_id, path, start_s=start_s, end_s=end_s,
-                                hide_faces=hide, filtered=filtered, overwrite=overwrite, task=task)
+                                hide_faces=hide, filtered=filtered, overwrite=overwrite, task=task,
+                                lang=lang)
 
         def progress(fraction: float, message: str) -> None:
             said = core_message(message)

@@ -12,7 +12,7 @@ from PySide6.QtWidgets import QFileDialog
 from clinic_app.domain.errors import ClinicError, RecordingError
 from clinic_app.domain.processing import PlacementMethod
 from clinic_app.gui.errors import show_error
-from clinic_app.gui.i18n import N_, core_message, known, tr
+from clinic_app.gui.i18n import N_, core_message, error_text, known, tr
 from clinic_app.gui.settings_view import SettingsView, SuitPickerDialog
 from clinic_app.services import settings as st
 
@@ -131,7 +131,7 @@ class SettingsController(QObject):
             except ClinicError as exc:
                 for name, owner in self._files_backends.items():
                     if owner is desc:
-                        self.view.file_rows[name].show_state("missing", exc.user_message)
+                        self.view.file_rows[name].show_state("missing", error_text(exc))
                 continue
             for name, owner in self._files_backends.items():
                 if owner is not desc:
@@ -161,7 +161,7 @@ class SettingsController(QObject):
         try:
             new = choose_file(self._draft(), desc, name, path)  # type: ignore[arg-type]
         except ClinicError as exc:
-            row.show_state("wrong shape", exc.user_message)
+            row.show_state("wrong shape", error_text(exc))
             return False
         self._files = dict(new.model_files)
         row.path.setText(self._files[name].path)
@@ -222,7 +222,7 @@ class SettingsController(QObject):
             new = self.collect()
             st.save_settings(new)
         except ClinicError as exc:
-            self.view.error.setText(exc.user_message)
+            self.view.error.setText(error_text(exc))
             return None
         except Exception as exc:  # noqa: BLE001
             show_error(self.view, exc)
@@ -282,7 +282,7 @@ class SettingsController(QObject):
         try:
             suit = st.suit_from_patch(patch)
         except ClinicError as exc:
-            d.result_label.setText(exc.user_message)
+            d.result_label.setText(error_text(exc))
             return
         d.suit_value = suit  # type: ignore[attr-defined]
         d.result_label.setText(tr("Suit colour: {colour}", colour=suit_words(suit)))

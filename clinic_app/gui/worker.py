@@ -33,7 +33,7 @@ class TaskWorker(QObject):
     cancelled(), done() - `done` always comes last, whatever the outcome.
     """
 
-    progress = Signal(float, str)
+    progress = Signal(float, object)  # fraction, message (a domain.sentence.Sentence or str)
     succeeded = Signal(object)
     failed = Signal(object)
     cancelled = Signal()
@@ -91,7 +91,7 @@ class TaskHandle(QObject):
     the handle's signals runs on the main thread even when it is a plain Python callable.
     """
 
-    progress = Signal(float, str)
+    progress = Signal(float, object)  # fraction, message (a domain.sentence.Sentence or str)
     succeeded = Signal(object)
     failed = Signal(object)
     cancelled = Signal()

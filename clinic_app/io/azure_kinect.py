@@ -45,21 +45,24 @@ def read_azure_kinect_json(path: str | os.PathLike[str]) -> AzureKinectRecording
     try:
         data = json.loads(p.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise InvalidInput(f"The Azure Kinect file {p} cannot be read: {exc.strerror}.") from exc
+        raise InvalidInput("The Azure Kinect file {p} cannot be read: {strerror}.",
+                           p=p, strerror=exc.strerror) from exc
     except json.JSONDecodeError as exc:
         raise InvalidInput(
-            f"{p.name} is not complete JSON (line {exc.lineno}, column {exc.colno}: {exc.msg}); "
-            "it may be cut short: export it again."
+            "{p_name} is not complete JSON (line {lineno}, column {colno}: {msg}); it may be "
+            "cut short: export it again.",
+            p_name=p.name, lineno=exc.lineno, colno=exc.colno, msg=exc.msg
         ) from exc
     if not isinstance(data, dict) or not isinstance(data.get("frames"), list):
-        raise InvalidInput(f"{p.name} is not Azure Kinect Body Tracking JSON (no 'frames' list).")
+        raise InvalidInput("{p_name} is not Azure Kinect Body Tracking JSON (no 'frames' list).",
+                           p_name=p.name)
     names = data.get("joint_names")
     if names is not None and [str(n).lower() for n in names] != list(AZURE_KINECT32):
-        raise InvalidInput(f"{p.name}: its joint names are not the 32 of Azure Kinect Body "
-                           "Tracking.")  # fmt: skip
+        raise InvalidInput("{p_name}: its joint names are not the 32 of Azure Kinect Body "
+                           "Tracking.", p_name=p.name)  # fmt: skip
     frames = data["frames"]
     if not frames:
-        raise InvalidInput(f"{p.name} holds no frames.")
+        raise InvalidInput("{p_name} holds no frames.", p_name=p.name)
     ids, times = np.zeros(len(frames), np.int64), np.zeros(len(frames))
     per_body: dict[int, list[tuple[int, np.ndarray]]] = {}
     for k, frame in enumerate(frames):
@@ -73,7 +76,8 @@ def read_azure_kinect_json(path: str | os.PathLike[str]) -> AzureKinectRecording
                 per_body.setdefault(int(body["body_id"]), []).append((k, pos / 1000.0))
         except (KeyError, TypeError, ValueError) as exc:
             raise InvalidInput(
-                f"{p.name}, frame {k}: a body lacks its id or 32 joint positions ({exc})."
+                "{p_name}, frame {k}: a body lacks its id or 32 joint positions ({exc}).",
+                p_name=p.name, k=k, exc=exc
             ) from exc
     bodies = {}
     for body_id, rows in per_body.items():

@@ -114,10 +114,12 @@ def read_bvh(path: str | os.PathLike[str]) -> BvhMotion:
     try:
         text = p.read_text(encoding="utf-8", errors="replace")
     except OSError as exc:
-        raise RecordingError(f"The motion file {p} cannot be read: {exc.strerror}.") from exc
+        raise RecordingError("The motion file {p} cannot be read: {strerror}.",
+                             p=p, strerror=exc.strerror) from exc
     tokens_by_line = [line.split() for line in text.splitlines()]
     if not tokens_by_line or not tokens_by_line[0] or tokens_by_line[0][0] != "HIERARCHY":
-        raise RecordingError(f"{p.name} is not a BVH file (it does not start with HIERARCHY).")
+        raise RecordingError("{p_name} is not a BVH file (it does not start with HIERARCHY).",
+                             p_name=p.name)
     names: list[str] = []
     parents: list[int] = []
     offsets: list[list[float]] = []
@@ -162,29 +164,34 @@ def read_bvh(path: str | os.PathLike[str]) -> BvhMotion:
                                                      start=line_no + 2) if r]
     except (IndexError, ValueError) as exc:
         raise RecordingError(
-            f"{p.name} is not a valid BVH file: line {line_no} cannot be read.", details=str(exc)
+            "{p_name} is not a valid BVH file: line {line_no} cannot be read.",
+            p_name=p.name, line_no=line_no, details=str(exc)
         ) from exc
     n_channels = sum(len(c) for c in channels)
     if not names or n_channels == 0:
-        raise RecordingError(f"{p.name} has no joints with motion channels.")
+        raise RecordingError("{p_name} has no joints with motion channels.", p_name=p.name)
     for frame, (number, row) in enumerate(numbered[:n_frames]):
         if len(row) != n_channels:
             raise RecordingError(
-                f"{p.name}, line {number} (frame {frame}): {len(row)} values where the "
-                f"hierarchy declares {n_channels} channels; the file is damaged or cut short."
+                "{p_name}, line {number} (frame {frame}): {row} values where the hierarchy "
+                "declares {n_channels} channels; the file is damaged or cut short.",
+                p_name=p.name, number=number, frame=frame, row=len(row), n_channels=n_channels
             )
     try:
         motion = np.array([r for _, r in numbered], dtype=np.float64).reshape(-1, n_channels)
     except ValueError as exc:
         bad = next((n for n, r in numbered if not all(_is_number(v) for v in r)), None)
-        raise RecordingError(
-            f"{p.name}, line {bad}: a motion value is not a number." if bad is not None else
-            f"{p.name} has motion rows of unequal length.", details=str(exc)
+        if bad is not None:
+            raise RecordingError("{p_name}, line {bad}: a motion value is not a number.",
+                                 p_name=p.name, bad=bad, details=str(exc)) from exc
+        raise RecordingError("{p_name} has motion rows of unequal length.", p_name=p.name,
+                             details=str(exc)
         ) from exc
     if motion.shape[0] < n_frames:
         raise RecordingError(
-            f"{p.name} is truncated: it declares {n_frames} frames but holds {motion.shape[0]} "
-            f"(last line {numbered[-1][0] if numbered else line_no + 2}); export it again."
+            "{p_name} is truncated: it declares {n_frames} frames but holds {shape} (last line "
+            "{value}); export it again.",
+            p_name=p.name, n_frames=n_frames, shape=motion.shape[0], value=numbered[-1][0] if numbered else line_no + 2
         )
     return BvhMotion(
         joint_names=tuple(names),

@@ -60,8 +60,9 @@ def _fill_gaps(points: np.ndarray) -> tuple[np.ndarray, int]:
     for j in range(points.shape[1]):
         ok = np.isfinite(points[:, j]).all(axis=1)
         if not ok.any():
-            raise InvalidInput(f"The person's {COMMON_JOINTS[j].replace('_', ' ')} was never "
-                               "reconstructed, so no BVH skeleton can be built.")
+            raise InvalidInput("The person's {common_joints} was never reconstructed, so no "
+                               "BVH skeleton can be built.",
+                               common_joints=COMMON_JOINTS[j].replace('_', ' '))
         for k in range(3):
             out[:, j, k] = np.interp(frames, frames[ok], points[ok, j, k])
     return out, int(touched.sum())
@@ -108,8 +109,9 @@ def write_bvh(path: str | os.PathLike[str], points_m: np.ndarray, fps: float) ->
 
     pts = np.asarray(points_m, dtype=np.float64)
     if pts.ndim != 3 or pts.shape[1:] != (len(COMMON_JOINTS), 3) or pts.shape[0] == 0:
-        raise InvalidInput(f"A BVH needs (frames, {len(COMMON_JOINTS)} joints, 3) points; "
-                           f"got {pts.shape}.")
+        raise InvalidInput("A BVH needs (frames, {common_joints} joints, 3) points; got "
+                           "{shape}.",
+                           common_joints=len(COMMON_JOINTS), shape=pts.shape)
     if not fps > 0:
         raise InvalidInput("A BVH needs a positive frame rate.")
     pts, filled = _fill_gaps(pts)

@@ -42,13 +42,15 @@ def _check_complete(p: Path) -> None:
     with p.open("rb") as fh:
         head = fh.read(512)
     if len(head) < 512 or head[1] != 0x50:
-        raise InvalidInput(f"{p.name} is not a C3D file (its 512-byte header is missing).")
+        raise InvalidInput("{p_name} is not a C3D file (its 512-byte header is missing).",
+                           p_name=p.name)
     param_block = head[0]
     with p.open("rb") as fh:
         fh.seek(max(param_block - 1, 0) * 512)
         param_head = fh.read(4)
     if len(param_head) < 4:
-        raise InvalidInput(f"{p.name} is cut short before its parameters; export it again.")
+        raise InvalidInput("{p_name} is cut short before its parameters; export it again.",
+                           p_name=p.name)
     if param_head[3] != 84:  # only Intel byte order is checked further (DEC/MIPS are rare)
         return
     points, analog, first, last = struct.unpack_from("<HHHH", head, 2)
@@ -59,8 +61,9 @@ def _check_complete(p: Path) -> None:
     need = (max(data_block, 1) - 1) * 512 + frames * (4 * points + analog) * width
     if size < need:
         raise InvalidInput(
-            f"{p.name} is cut short: its header announces {frames} frames of {points} points "
-            f"({need} bytes) but the file has {size} bytes; export it again."
+            "{p_name} is cut short: its header announces {frames} frames of {points} points "
+            "({need} bytes) but the file has {size} bytes; export it again.",
+            p_name=p.name, frames=frames, points=points, need=need, size=size
         )
 
 
@@ -70,13 +73,14 @@ def read_c3d(path: str | os.PathLike[str]) -> C3dData:
 
     p = Path(path)
     if not p.is_file():
-        raise InvalidInput(f"The C3D file {p} does not exist.")
+        raise InvalidInput("The C3D file {p} does not exist.", p=p)
     _check_complete(p)
     try:
         c3d = ezc3d.c3d(str(p))
     except (RuntimeError, ValueError, IndexError) as exc:
         raise InvalidInput(
-            f"{p.name} is not a readable C3D file (it may be cut short or of another format)."
+            "{p_name} is not a readable C3D file (it may be cut short or of another format).",
+            p_name=p.name
         ) from exc
     try:
         params = c3d["parameters"]["POINT"]
@@ -86,11 +90,14 @@ def read_c3d(path: str | os.PathLike[str]) -> C3dData:
         data = np.asarray(c3d["data"]["points"], dtype=np.float64)  # (4, M, N)
         first = int(np.ravel(c3d["header"]["points"]["first_frame"])[0])
     except (KeyError, IndexError, TypeError) as exc:
-        raise InvalidInput(f"{p.name}: the C3D file lacks its POINT labels, rate or data.") from exc
+        raise InvalidInput("{p_name}: the C3D file lacks its POINT labels, rate or data.",
+                           p_name=p.name) from exc
     if units not in _UNIT_TO_M:
-        raise InvalidInput(f"{p.name}: unknown C3D point units {units!r} (expected mm, cm or m).")
+        raise InvalidInput("{p_name}: unknown C3D point units {units!r} (expected mm, cm or m).",
+                           p_name=p.name, units=units)
     if data.ndim != 3 or data.shape[1] != len(labels):
-        raise InvalidInput(f"{p.name}: {len(labels)} point labels but data for {data.shape[1]}.")
+        raise InvalidInput("{p_name}: {labels} point labels but data for {shape}.",
+                           p_name=p.name, labels=len(labels), shape=data.shape[1])
     pts = np.transpose(data[:3], (2, 1, 0)) * _UNIT_TO_M[units]
     residual = c3d["data"]["meta_points"]["residuals"] if "meta_points" in c3d["data"] else None
     if residual is not None:
@@ -112,8 +119,8 @@ def write_c3d(
 
     pts = np.asarray(points_m, dtype=np.float64)
     if pts.ndim != 3 or pts.shape[1] != len(markers) or pts.shape[2] != 3 or not len(pts):
-        raise InvalidInput(f"A C3D needs (frames, {len(markers)} markers, 3) points; got "
-                           f"{pts.shape}.")  # fmt: skip
+        raise InvalidInput("A C3D needs (frames, {markers} markers, 3) points; got {shape}.",
+                           markers=len(markers), shape=pts.shape)  # fmt: skip
     if not rate_hz > 0:
         raise InvalidInput("A C3D needs a positive frame rate.")
     c3d = ezc3d.c3d()

@@ -153,5 +153,6 @@ def decoder_for(path: str | os.PathLike[str], options: DecodeOptions
     if options.decoder != "pyav":
         from clinic_app.domain.errors import InvalidInput
 
-        raise InvalidInput(f"Unknown video decoder {options.decoder!r}; use 'pyav' or 'opencv'.")
+        raise InvalidInput("Unknown video decoder {decoder!r}; use 'pyav' or 'opencv'.",
+                           decoder=options.decoder)
     return decode_pyav

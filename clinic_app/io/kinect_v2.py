@@ -55,7 +55,8 @@ def read_kinect_v2_csv(path: str | os.PathLike[str]) -> KinectV2Recording:
     try:
         fh = p.open(newline="", encoding="utf-8", errors="replace")
     except OSError as exc:
-        raise RecordingError(f"The Kinect file {p} cannot be read: {exc.strerror}.") from exc
+        raise RecordingError("The Kinect file {p} cannot be read: {strerror}.",
+                             p=p, strerror=exc.strerror) from exc
     stamps: list[int] = []
     rows: list[list[float]] = []
     width = 1 + 4 * N_JOINTS
@@ -67,25 +68,28 @@ def read_kinect_v2_csv(path: str | os.PathLike[str]) -> KinectV2Recording:
                 row = row[:-1]  # KinectReader ends each line with a comma
             if len(row) != width:
                 raise RecordingError(
-                    f"{p.name} line {line_no} has {len(row)} fields, but a Kinect v2 body frame "
-                    f"has {width} (a timestamp and 25 joints of x, y, z, state)."
+                    "{p_name} line {line_no} has {row} fields, but a Kinect v2 body frame has "
+                    "{width} (a timestamp and 25 joints of x, y, z, state).",
+                    p_name=p.name, line_no=line_no, row=len(row), width=width
                 )
             try:
                 stamps.append(int(row[0]))
                 rows.append([float(c) for c in row[1:]])
             except ValueError as exc:
                 raise RecordingError(
-                    f"{p.name} line {line_no} holds text where a number belongs.", details=str(exc)
+                    "{p_name} line {line_no} holds text where a number belongs.",
+                    p_name=p.name, line_no=line_no, details=str(exc)
                 ) from exc
     if not rows:
-        raise RecordingError(f"{p.name} holds no Kinect body frames.")
+        raise RecordingError("{p_name} holds no Kinect body frames.", p_name=p.name)
     data = np.array(rows).reshape(-1, N_JOINTS, 4)
     t = np.array(stamps, dtype=np.int64)
     if (np.diff(t) < 0).any():
-        raise RecordingError(f"{p.name} has timestamps that go backwards; it is not one recording.")
+        raise RecordingError("{p_name} has timestamps that go backwards; it is not one "
+                             "recording.", p_name=p.name)
     state = data[..., 3].astype(np.int8)
     if not np.isin(state, (NOT_TRACKED, INFERRED, TRACKED)).all():
-        raise RecordingError(f"{p.name} has tracking states other than 0, 1 and 2.")
+        raise RecordingError("{p_name} has tracking states other than 0, 1 and 2.", p_name=p.name)
     return KinectV2Recording(
         timestamps_s=(t - t[0]) / TICKS_PER_SECOND,
         joints_m=data[..., :3].copy(),

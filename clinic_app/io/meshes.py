@@ -24,8 +24,8 @@ def check_mesh_path(path: str | Path) -> Path:
     target = Path(path)
     if target.suffix.lower() not in MESH_FORMATS:
         kind = target.suffix or "a file without extension"
-        raise InvalidInput(f"A mesh is written as .ply or .obj, not {kind}; choose another "
-                           "file name.")
+        raise InvalidInput("A mesh is written as .ply or .obj, not {kind}; choose another file "
+                           "name.", kind=kind)
     return target
 
 
@@ -46,5 +46,5 @@ def write_meshes(path: str | Path, bodies: Sequence[np.ndarray], faces: np.ndarr
     with tempfile.TemporaryDirectory(prefix="clinic_mesh_") as tmp:
         scratch = Path(tmp) / f"mesh{suffix}"
         if not o3d.io.write_triangle_mesh(scratch, mesh, write_ascii=False):
-            raise InvalidInput(f"open3d could not write the mesh as {suffix}.")
+            raise InvalidInput("open3d could not write the mesh as {suffix}.", suffix=suffix)
         return write_bytes(target, scratch.read_bytes())

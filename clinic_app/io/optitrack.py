@@ -54,7 +54,8 @@ class MotiveTake:
         by_name = {t.name: t for t in self.tracks}
         missing = [n for n in names if n not in by_name]
         if missing:
-            raise RecordingError(f"The take has no track named {', '.join(missing)}.")
+            raise RecordingError("The take has no track named {missing}.",
+                                 missing=', '.join(missing))
         return np.stack([by_name[n].position_m for n in names], 1)
 
 
@@ -65,42 +66,47 @@ def read_motive_csv(path: str | os.PathLike[str]) -> MotiveTake:
         with p.open(newline="", encoding="utf-8-sig", errors="replace") as fh:
             rows = list(csv.reader(fh))
     except OSError as exc:
-        raise RecordingError(f"The OptiTrack file {p} cannot be read: {exc.strerror}.") from exc
+        raise RecordingError("The OptiTrack file {p} cannot be read: {strerror}.",
+                             p=p, strerror=exc.strerror) from exc
     if not rows or len(rows[0]) < 2 or rows[0][0] != "Format Version":
         raise RecordingError(
-            f"{p.name} is not an OptiTrack Motive CSV export (no 'Format Version')."
+            "{p_name} is not an OptiTrack Motive CSV export (no 'Format Version').", p_name=p.name
         )
     meta = {rows[0][i]: rows[0][i + 1] for i in range(0, len(rows[0]) - 1, 2)}
     if meta.get("Format Version") not in ("1.21", "1.22", "1.23", "1.2"):
         raise RecordingError(
-            f"{p.name} is Motive CSV format {meta.get('Format Version')}; clinic_app reads 1.2x."
+            "{p_name} is Motive CSV format {meta}; clinic_app reads 1.2x.",
+            p_name=p.name, meta=meta.get('Format Version')
         )
     unit = _UNITS.get(meta.get("Length Units", "Meters").lower())
     if unit is None:
         raise RecordingError(
-            f"{p.name} uses length units '{meta.get('Length Units')}', which are unknown."
+            "{p_name} uses length units '{meta}', which are unknown.",
+            p_name=p.name, meta=meta.get('Length Units')
         )
     # header rows: find the one starting with "Frame"
     try:
         axis_row = next(i for i, r in enumerate(rows) if r and r[0] == "Frame")
     except StopIteration:
-        raise RecordingError(f"{p.name} has no 'Frame,Time,...' header row.") from None
+        raise RecordingError("{p_name} has no 'Frame,Time,...' header row.", p_name=p.name) from None
     kinds, names, props, axes = (rows[axis_row - k] for k in (4, 3, 1, 0))
     width = len(axes)
     data_rows = [r for r in rows[axis_row + 1 :] if any(c.strip() for c in r)]
     if not data_rows:
-        raise RecordingError(f"{p.name} holds no frames.")
+        raise RecordingError("{p_name} holds no frames.", p_name=p.name)
     table = np.full((len(data_rows), width), np.nan)
     for k, r in enumerate(data_rows):
         if len(r) > width:
-            raise RecordingError(f"{p.name} frame row {k + 1} has more columns than the header.")
+            raise RecordingError("{p_name} frame row {k} has more columns than the header.",
+                                 p_name=p.name, k=k + 1)
         for c, cell in enumerate(r):
             if cell.strip():
                 try:
                     table[k, c] = float(cell)
                 except ValueError:
                     raise RecordingError(
-                        f"{p.name} frame row {k + 1} holds text '{cell}' where a number belongs."
+                        "{p_name} frame row {k} holds text '{cell}' where a number belongs.",
+                        p_name=p.name, k=k + 1, cell=cell
                     ) from None
     groups: dict[tuple[str, str], dict[str, list[int]]] = {}
     for c in range(2, width):

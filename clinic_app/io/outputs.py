@@ -66,32 +66,39 @@ def check_output_path(
     """
     raw = os.fspath(path)
     if not raw.strip():
-        raise InvalidInput(f"No file name was given for {what}; give one such as {example}.")
+        raise InvalidInput("No file name was given for {what}; give one such as {example}.",
+                           what=what, example=example)
     if "\x00" in raw:
-        raise InvalidInput(f"The file name for {what} contains a NUL character; type it again.")
+        raise InvalidInput("The file name for {what} contains a NUL character; type it again.",
+                           what=what)
     target = Path(raw).expanduser()
     try:
         resolved = target.resolve()
     except (OSError, RuntimeError) as exc:  # a symbolic-link loop
-        raise InvalidInput(f"{target} cannot be used for {what}: {exc}.") from None
+        raise InvalidInput("{target} cannot be used for {what}: {exc}.",
+                           target=target, what=what, exc=exc) from None
     try:
         st: os.stat_result | None = resolved.stat()
     except FileNotFoundError:
         st = None
     except OSError as exc:
         if exc.errno == errno.ENAMETOOLONG:
-            raise InvalidInput(f"The file name {target.name[:40]}... for {what} is too long for "
-                               "this disk; choose a shorter one.") from None
+            raise InvalidInput("The file name {target_name}... for {what} is too long for this "
+                               "disk; choose a shorter one.",
+                               target_name=target.name[:40], what=what) from None
         if exc.errno == errno.ENOTDIR:
-            raise InvalidInput(f"{target.parent} is not a folder; choose a file in a folder "
-                               f"for {what}.") from None
-        raise InvalidInput(f"{target} cannot be used for {what}: {exc.strerror}.") from None
+            raise InvalidInput("{parent} is not a folder; choose a file in a folder for {what}.",
+                               parent=target.parent, what=what) from None
+        raise InvalidInput("{target} cannot be used for {what}: {strerror}.",
+                           target=target, what=what, strerror=exc.strerror) from None
     if st is not None and stat.S_ISDIR(st.st_mode):
-        raise InvalidInput(f"{target} is a folder; give a file name for {what}, such as "
-                           f"{target / example}.")
+        raise InvalidInput("{target} is a folder; give a file name for {what}, such as "
+                           "{target2}.",
+                           target=target, what=what, target2=target / example)
     if st is not None and not stat.S_ISREG(st.st_mode):
-        raise InvalidInput(f"{target} is a device, a pipe or a socket, not a file; give a file "
-                           f"name for {what}, such as {example}.")
+        raise InvalidInput("{target} is a device, a pipe or a socket, not a file; give a file "
+                           "name for {what}, such as {example}.",
+                           target=target, what=what, example=example)
     identity = (st.st_dev, st.st_ino) if st is not None else None
     for guarded, words in protected:
         other = Path(guarded).expanduser()
@@ -100,22 +107,25 @@ def check_output_path(
         except (OSError, RuntimeError):
             pass
         if other == resolved or (identity is not None and _identity(other) == identity):
-            raise InvalidInput(f"{target} is {words}; writing {what} there would destroy it. "
-                               "Choose another file name.")
+            raise InvalidInput("{target} is {words}; writing {what} there would destroy it. "
+                               "Choose another file name.",
+                               target=target, words=words, what=what)
     if st is not None and not overwrite:
-        raise InvalidInput(f"{target} already exists; choose a new file name, or add "
-                           "--overwrite to replace it.")
+        raise InvalidInput("{target} already exists; choose a new file name, or add "
+                           "--overwrite to replace it.", target=target)
     folder = resolved.parent
     if not folder.is_dir():
-        raise InvalidInput(f"The folder {target.parent} does not exist; create it first or "
-                           f"choose another place for {what}.")
+        raise InvalidInput("The folder {parent} does not exist; create it first or choose "
+                           "another place for {what}.",
+                           parent=target.parent, what=what)
     if len(resolved.name.encode("utf-8", "surrogateescape")) > _name_max(folder) - 16:
         # atomic.py writes `.NAME.<8 hex>.part` beside the target first, hence the margin
-        raise InvalidInput(f"The file name {target.name[:40]}... for {what} is too long for "
-                           "this disk; choose a shorter one.")
+        raise InvalidInput("The file name {target_name}... for {what} is too long for this "
+                           "disk; choose a shorter one.",
+                           target_name=target.name[:40], what=what)
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise InvalidInput(f"You may not write in the folder {folder}; choose another place "
-                           f"for {what}.")
+        raise InvalidInput("You may not write in the folder {folder}; choose another place for "
+                           "{what}.", folder=folder, what=what)
     return resolved
 
 
@@ -124,21 +134,22 @@ def write_failure(exc: OSError, target: str | os.PathLike[str] | None) -> Clinic
     where = f" {target}" if target is not None else " the file"
     code = exc.errno
     if code in (errno.ENOSPC, getattr(errno, "EDQUOT", -1), errno.EFBIG):
-        return StorageFull(f"The disk is full: writing{where} stopped and nothing half-written "
+        return StorageFull("The disk is full: writing{where} stopped and nothing half-written "
                            "was kept. Free some space and run the same command again.",
+                           where=where,
                            details=type(exc).__name__)
     if code in (errno.EACCES, errno.EPERM):
-        return InvalidInput(f"You may not write{where}; choose another place or ask for "
-                            "write permission.", details=type(exc).__name__)
+        return InvalidInput("You may not write{where}; choose another place or ask for write "
+                            "permission.", where=where, details=type(exc).__name__)
     if code == errno.EROFS:
-        return InvalidInput(f"The disk of{where} is read-only; choose another place.",
+        return InvalidInput("The disk of{where} is read-only; choose another place.", where=where,
                             details=type(exc).__name__)
     if code == errno.ENAMETOOLONG:
-        return InvalidInput(f"The file name of{where} is too long for this disk; choose a "
-                            "shorter one.", details=type(exc).__name__)
+        return InvalidInput("The file name of{where} is too long for this disk; choose a "
+                            "shorter one.", where=where, details=type(exc).__name__)
     if code in (errno.EISDIR, errno.ENOTDIR, errno.ENOENT):
-        return InvalidInput(f"{where.strip()} is not a place a file can be written (a folder, "
-                            "or a folder that does not exist); choose a file name in an "
-                            "existing folder.", details=type(exc).__name__)
-    return ClinicError(f"Writing{where} failed ({exc.strerror or type(exc).__name__}); nothing "
-                       "half-written was kept.", details=type(exc).__name__)
+        return InvalidInput("{where} is not a place a file can be written (a folder, or a "
+                            "folder that does not exist); choose a file name in an existing "
+                            "folder.", where=where.strip(), details=type(exc).__name__)
+    return ClinicError("Writing{where} failed ({value}); nothing half-written was kept.",
+                       where=where, value=exc.strerror or type(exc).__name__, details=type(exc).__name__)

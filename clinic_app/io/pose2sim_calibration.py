@@ -67,16 +67,19 @@ def read_pose2sim_calibration(path: str | os.PathLike[str]) -> dict[str, Calibra
     p = Path(path)
     try:
         if p.is_file() and p.stat().st_size > MAX_CALIBRATION_BYTES:
-            raise InvalidInput(f"{p.name} is far too large for a Pose2Sim calibration.toml "
-                               "(a video?); choose the calibration file.")
+            raise InvalidInput("{p_name} is far too large for a Pose2Sim calibration.toml (a "
+                               "video?); choose the calibration file.",
+                               p_name=p.name)
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise InvalidInput(f"The calibration file {p} cannot be read: {exc.strerror}.") from exc
+        raise InvalidInput("The calibration file {p} cannot be read: {strerror}.",
+                           p=p, strerror=exc.strerror) from exc
     except UnicodeDecodeError:
-        raise InvalidInput(f"{p.name} is not a text file (a video or a picture?); choose the "
-                           "Pose2Sim calibration.toml.") from None
+        raise InvalidInput("{p_name} is not a text file (a video or a picture?); choose the "
+                           "Pose2Sim calibration.toml.", p_name=p.name) from None
     except tomllib.TOMLDecodeError as exc:
-        raise InvalidInput(f"{p.name} is not a valid TOML calibration file: {exc}.") from exc
+        raise InvalidInput("{p_name} is not a valid TOML calibration file: {exc}.",
+                           p_name=p.name, exc=exc) from exc
     cameras: dict[str, CalibratedCamera] = {}
     for key, table in data.items():
         if not isinstance(table, dict) or "matrix" not in table:
@@ -89,15 +92,18 @@ def read_pose2sim_calibration(path: str | os.PathLike[str]) -> dict[str, Calibra
             tvec = np.asarray(table["translation"], dtype=np.float64).reshape(3)
         except (KeyError, ValueError, TypeError, OverflowError) as exc:
             raise InvalidInput(
-                f"{p.name}: camera [{key}] lacks a usable size, matrix, rotation or translation."
+                "{p_name}: camera [{key}] lacks a usable size, matrix, rotation or translation.",
+                p_name=p.name, key=key
             ) from exc
         if table.get("fisheye"):
-            raise InvalidInput(f"{p.name}: camera [{key}] is a fisheye lens, which is not supported.")
+            raise InvalidInput("{p_name}: camera [{key}] is a fisheye lens, which is not "
+                               "supported.", p_name=p.name, key=key)
         intr = CameraIntrinsics(float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]),
                                 width, height)
         cameras[str(table.get("name", key))] = CalibratedCamera(
             str(table.get("name", key)), intr, dist, _rodrigues(rvec), tvec
         )
     if not cameras:
-        raise InvalidInput(f"{p.name} describes no camera (no table with a 'matrix').")
+        raise InvalidInput("{p_name} describes no camera (no table with a 'matrix').",
+                           p_name=p.name)
     return cameras

@@ -37,7 +37,8 @@ class TrcData:
             return self.points[:, self.markers.index(name)]
         except ValueError:
             raise InvalidInput(
-                f"The TRC file has no marker {name!r}; it has: {', '.join(self.markers)}."
+                "The TRC file has no marker {name!r}; it has: {markers}.",
+                name=name, markers=', '.join(self.markers)
             ) from None
 
 
@@ -47,9 +48,11 @@ def read_trc(path: str | os.PathLike[str]) -> TrcData:
     try:
         lines = p.read_text(encoding="utf-8", errors="replace").splitlines()
     except OSError as exc:
-        raise InvalidInput(f"The TRC file {p} cannot be read: {exc.strerror}.") from exc
+        raise InvalidInput("The TRC file {p} cannot be read: {strerror}.",
+                           p=p, strerror=exc.strerror) from exc
     if len(lines) < 5 or not lines[0].startswith("PathFileType"):
-        raise InvalidInput(f"{p.name} is not a TRC file (it should start with 'PathFileType').")
+        raise InvalidInput("{p_name} is not a TRC file (it should start with 'PathFileType').",
+                           p_name=p.name)
     keys = lines[1].split("\t")
     values = lines[2].split("\t")
     header = dict(zip((k.strip() for k in keys), (v.strip() for v in values), strict=False))
@@ -57,14 +60,17 @@ def read_trc(path: str | os.PathLike[str]) -> TrcData:
         rate = float(header.get("DataRate") or header["CameraRate"])
         n_markers = int(header["NumMarkers"])
     except (KeyError, ValueError) as exc:
-        raise InvalidInput(f"{p.name}: the TRC header lacks a usable DataRate or NumMarkers.") from exc
+        raise InvalidInput("{p_name}: the TRC header lacks a usable DataRate or NumMarkers.",
+                           p_name=p.name) from exc
     units = header.get("Units", "m").strip() or "m"
     if units not in _UNIT_TO_M:
-        raise InvalidInput(f"{p.name}: unknown TRC units {units!r} (expected m, cm or mm).")
+        raise InvalidInput("{p_name}: unknown TRC units {units!r} (expected m, cm or mm).",
+                           p_name=p.name, units=units)
     names = [c.strip() for c in lines[3].split("\t")[2:] if c.strip()]
     if len(names) != n_markers:
         raise InvalidInput(
-            f"{p.name}: the header states {n_markers} markers but names {len(names)}."
+            "{p_name}: the header states {n_markers} markers but names {names}.",
+            p_name=p.name, n_markers=n_markers, names=len(names)
         )
     rows = []
     for number, line in enumerate(lines[5:], start=6):
@@ -76,14 +82,16 @@ def read_trc(path: str | os.PathLike[str]) -> TrcData:
         try:
             rows.append([float(c) if c.strip() else np.nan for c in cells[: 2 + 3 * n_markers]])
         except ValueError as exc:
-            raise InvalidInput(f"{p.name}, line {number}: a value is not a number.") from exc
+            raise InvalidInput("{p_name}, line {number}: a value is not a number.",
+                               p_name=p.name, number=number) from exc
     if not rows:
-        raise InvalidInput(f"{p.name} holds no frames.")
+        raise InvalidInput("{p_name} holds no frames.", p_name=p.name)
     stated = header.get("NumFrames", "")
     if stated.isdigit() and len(rows) < int(stated):
         raise InvalidInput(
-            f"{p.name} holds {len(rows)} frames of the {stated} its header states (last line "
-            f"{number}); the file looks cut short: export it again."
+            "{p_name} holds {rows} frames of the {stated} its header states (last line "
+            "{number}); the file looks cut short: export it again.",
+            p_name=p.name, rows=len(rows), stated=stated, number=number
         )
     table = np.asarray(rows, dtype=np.float64)
     points = table[:, 2:].reshape(len(rows), n_markers, 3) * _UNIT_TO_M[units]
@@ -114,7 +122,8 @@ def write_trc(
     pts = np.asarray(points_m, dtype=np.float64)
     n, m = pts.shape[0], len(markers)
     if pts.shape != (n, m, 3) or n == 0:
-        raise InvalidInput(f"A TRC needs (frames, {m} markers, 3) points; got {pts.shape}.")
+        raise InvalidInput("A TRC needs (frames, {m} markers, 3) points; got {shape}.",
+                           m=m, shape=pts.shape)
     if not rate_hz > 0:
         raise InvalidInput("A TRC needs a positive frame rate.")
     numbers = np.arange(1, n + 1) if frame_numbers is None else np.asarray(frame_numbers)

@@ -21,7 +21,8 @@ def sha256_of(path: str | os.PathLike[str], chunk_bytes: int = 1 << 20) -> str:
             while block := fh.read(chunk_bytes):
                 digest.update(block)
     except OSError as exc:
-        raise RecordingError(f"The recording {path} cannot be read: {exc.strerror}.") from exc
+        raise RecordingError("The recording {path} cannot be read: {strerror}.",
+                             path=path, strerror=exc.strerror) from exc
     return digest.hexdigest()
 
 
@@ -32,33 +33,37 @@ def probe_video(path: str | os.PathLike[str]) -> VideoInfo:
     """
     p = Path(path)
     if not p.exists():
-        raise RecordingError(f"The recording {p} does not exist; check the file name and folder.")
+        raise RecordingError("The recording {p} does not exist; check the file name and folder.",
+                             p=p)
     if not p.is_file():
-        raise RecordingError(f"{p} is a folder, not a recording file.")
+        raise RecordingError("{p} is a folder, not a recording file.", p=p)
     if not os.access(p, os.R_OK):
-        raise RecordingError(f"The recording {p} cannot be read: permission denied.")
+        raise RecordingError("The recording {p} cannot be read: permission denied.", p=p)
     if p.stat().st_size == 0:
-        raise RecordingError(f"The recording {p} is empty (0 bytes).")
+        raise RecordingError("The recording {p} is empty (0 bytes).", p=p)
     import cv2
 
     cap = cv2.VideoCapture(str(p))
     try:
         if not cap.isOpened():
             raise RecordingError(
-                f"{p.name} is not a video this application can read (expected e.g. .mp4 or .avi)."
+                "{p_name} is not a video this application can read (expected e.g. .mp4 or "
+                ".avi).", p_name=p.name
             )
         ok, frame = cap.read()
         if not ok or frame is None:
-            raise RecordingError(f"{p.name} opens but holds no readable video frame.")
+            raise RecordingError("{p_name} opens but holds no readable video frame.",
+                                 p_name=p.name)
         fps = float(cap.get(cv2.CAP_PROP_FPS) or 0.0)
         count = int(cap.get(cv2.CAP_PROP_FRAME_COUNT) or 0)
         height, width = frame.shape[:2]
     finally:
         cap.release()
     if fps <= 0 or fps > 1000:
-        raise RecordingError(f"{p.name} does not state a usable frame rate ({fps:g} fps).")
+        raise RecordingError("{p_name} does not state a usable frame rate ({fps:g} fps).",
+                             p_name=p.name, fps=fps)
     if count <= 0:
-        raise RecordingError(f"{p.name} does not state how many frames it holds.")
+        raise RecordingError("{p_name} does not state how many frames it holds.", p_name=p.name)
     return VideoInfo(fps=fps, frame_count=count, width=int(width), height=int(height))
 
 
@@ -113,9 +118,10 @@ def check_readable(path: str | os.PathLike[str], info: VideoInfo,
     name = Path(path).name
     if count < MIN_READABLE_SHARE * info.frame_count:
         raise RecordingError(
-            f"{name} is damaged: only {count} of its {info.frame_count} frames can be read "
-            f"(at least {MIN_READABLE_SHARE:.0%} are needed). Export or copy the recording "
-            "again from the camera; nothing was imported."
+            "{name} is damaged: only {count} of its {frame_count} frames can be read (at least "
+            "{min_readable_share:.0%} are needed). Export or copy the recording again from the "
+            "camera; nothing was imported.",
+            name=name, count=count, frame_count=info.frame_count, min_readable_share=MIN_READABLE_SHARE
         )
     warning = (f"{name} is damaged: {count} of its {info.frame_count} frames can be read; "
                f"only those {count} frames are imported.")

@@ -63,7 +63,7 @@ def joint_index(convention: str) -> JointIndex:
                 break
         else:
             raise InvalidInput(
-                f"The {conv.name} skeleton has no {name.replace('_', ' ')}, which the "
-                "motor-skill measures need."
+                "The {conv_name} skeleton has no {name}, which the motor-skill measures need.",
+                conv_name=conv.name, name=name.replace('_', ' ')
             )
     return JointIndex(convention=conv.name, index=index)

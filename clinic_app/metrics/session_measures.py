@@ -67,8 +67,9 @@ def merge_role(series: Sequence[SkeletonSeries], role: str) -> PersonTrack | Non
     conventions = {s.convention for s in mine}
     if len(conventions) > 1:
         raise InvalidInput(
-            f"The {role}'s tracks of this run use different skeletons "
-            f"({', '.join(sorted(conventions))}); process the recording again with one backend."
+            "The {role}'s tracks of this run use different skeletons ({conventions}); process "
+            "the recording again with one backend.",
+            role=role, conventions=', '.join(sorted(conventions))
         )
     frames, score, owner, rows = [], [], [], []
     for k, s in enumerate(mine):

@@ -49,7 +49,8 @@ def _pair(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         b = b[None]
     if a.shape != b.shape or a.shape[-1] != 3:
         raise InvalidInput(
-            f"Skeletons to compare must have the same frames and joints; got {a.shape} and {b.shape}."
+            "Skeletons to compare must have the same frames and joints; got {shape} and "
+            "{shape2}.", shape=a.shape, shape2=b.shape
         )
     return a, b
 
@@ -200,7 +201,8 @@ def dice(a: np.ndarray, b: np.ndarray) -> float:
     """2 |A and B| / (|A| + |B|); 1.0 when both are empty."""
     a, b = np.asarray(a, dtype=bool), np.asarray(b, dtype=bool)
     if a.shape != b.shape:
-        raise InvalidInput(f"Masks to compare must be the same size; got {a.shape} and {b.shape}.")
+        raise InvalidInput("Masks to compare must be the same size; got {shape} and {shape2}.",
+                           shape=a.shape, shape2=b.shape)
     total = a.sum() + b.sum()
     return 1.0 if total == 0 else float(2.0 * np.logical_and(a, b).sum() / total)
 

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 from sqlalchemy.engine import make_url
 
 from clinic_app.domain.errors import DatabaseError, InvalidInput
+from clinic_app.domain.sentence import Sentence
 from clinic_app.io.atomic import atomic_path
 from clinic_app.io.outputs import check_output_path, database_files
 
@@ -46,7 +47,8 @@ def _copy(source: Path, destination: Path) -> None:
             verdict = dst.execute("PRAGMA integrity_check").fetchone()[0]
             if verdict != "ok":
                 raise DatabaseError(
-                    f"The backup of {source} failed its integrity check; nothing was written.",
+                    "The backup of {source} failed its integrity check; nothing was written.",
+                    source=source,
                     details=str(verdict),
                 )
             dst.execute("PRAGMA journal_mode=DELETE")  # one self-contained file, no -wal beside it
@@ -93,7 +95,7 @@ def backup_database(db: Database, destination: str | os.PathLike[str], *,
     try:
         _copy_whole(source, dest)
     except sqlite3.Error as exc:
-        raise DatabaseError(f"The backup to {dest} failed: {exc}.", details=repr(exc)) from exc
+        raise DatabaseError("The backup to {dest} failed: {exc}.", dest=dest, exc=exc, details=repr(exc)) from exc
     return dest
 
 
@@ -113,8 +115,8 @@ def check_backup(backup: str | os.PathLike[str]) -> str:
 
     source = Path(backup).expanduser()
     if not source.is_file():
-        raise InvalidInput(f"The backup {source} does not exist (or is not a file). Nothing "
-                           "was changed.")
+        raise InvalidInput("The backup {source} does not exist (or is not a file). Nothing was "
+                           "changed.", source=source)
     name = source.name
     try:
         probe = sqlite3.connect(f"file:{source.resolve().as_posix()}?mode=ro", uri=True)
@@ -127,16 +129,17 @@ def check_backup(backup: str | os.PathLike[str]) -> str:
         finally:
             probe.close()
     except sqlite3.Error as exc:
-        raise InvalidInput(f"{name} is not a clinic database backup (not a readable SQLite "
-                           "file). Nothing was changed.", details=str(exc)) from exc
+        raise InvalidInput("{name} is not a clinic database backup (not a readable SQLite "
+                           "file). Nothing was changed.", name=name, details=str(exc)) from exc
     if verdict != "ok":
-        raise InvalidInput(f"{name} is damaged (it fails SQLite's integrity check); it cannot "
-                           "be restored. Nothing was changed.", details=str(verdict))
+        raise InvalidInput("{name} is damaged (it fails SQLite's integrity check); it cannot "
+                           "be restored. Nothing was changed.",
+                           name=name, details=str(verdict))
     missing = sorted(CLINIC_TABLES - tables)
     if len(revisions) != 1 or missing:
-        raise InvalidInput(f"{name} is not a clinic database backup (missing: "
-                           f"{', '.join(missing) or 'its schema revision'}). Nothing was "
-                           "changed.")
+        raise InvalidInput("{name} is not a clinic database backup (missing: {value}). Nothing "
+                           "was changed.",
+                           name=name, value=', '.join(missing) or 'its schema revision')
     known = migrate.script_directory()
     try:
         found = known.get_revision(revisions[0])
@@ -144,8 +147,9 @@ def check_backup(backup: str | os.PathLike[str]) -> str:
         found = None
     if found is None:
         raise DatabaseTooNew(
-            f"{name} was written by a newer version of clinic_app (schema {revisions[0]}); "
-            "install that version or newer to restore it. Nothing was changed.")
+            "{name} was written by a newer version of clinic_app (schema {revisions}); install "
+            "that version or newer to restore it. Nothing was changed.",
+            name=name, revisions=revisions[0])
     return revisions[0]
 
 
@@ -170,8 +174,9 @@ def keep_safety_copy(target: Path, why: str) -> Path | None:
     try:
         _copy_whole(target, dest)
     except sqlite3.Error as exc:
-        raise DatabaseError(f"The database could not be copied to {dest} before it is "
-                            f"replaced; nothing was changed: {exc}.", details=repr(exc)) from exc
+        raise DatabaseError("The database could not be copied to {dest} before it is replaced; "
+                            "nothing was changed: {exc}.",
+                            dest=dest, exc=exc, details=repr(exc)) from exc
     return dest
 
 
@@ -207,6 +212,7 @@ def restore_database(backup: str | os.PathLike[str], target_url: str) -> tuple[P
         finally:
             src.close()
     except sqlite3.Error as exc:
-        where = f" The previous contents are in {safety}." if safety else ""
-        raise DatabaseError(f"The restore failed: {exc}.{where}", details=repr(exc)) from exc
+        where = Sentence(" The previous contents are in {safety}.", safety=safety) if safety else ""
+        raise DatabaseError("The restore failed: {exc}.{where}", exc=exc, where=where,
+                            details=repr(exc)) from exc
     return target, safety

@@ -25,8 +25,9 @@ def check(body: np.ndarray | None, n_frames: int, track_id: int) -> np.ndarray |
         return None
     arr = np.asarray(body, dtype=np.float32)
     if arr.shape != (n_frames, ROW):
-        raise InvalidInput(f"Track {track_id}'s body parameters have shape {arr.shape}, not "
-                           f"({n_frames}, {ROW}); nothing was stored.")
+        raise InvalidInput("Track {track_id}'s body parameters have shape {shape}, not "
+                           "({n_frames}, {row}); nothing was stored.",
+                           track_id=track_id, shape=arr.shape, n_frames=n_frames, row=ROW)
     return arr
 
 

@@ -45,7 +45,8 @@ class ClaimRepository:
             if s.get(m.RecordingClaimRow, recording_id) is not None:
                 return
             if s.get(m.RecordingRow, recording_id) is None:
-                raise NotFound(f"There is no recording {recording_id}; import it first.")
+                raise NotFound("There is no recording {recording_id}; import it first.",
+                               recording_id=recording_id)
         try:
             with self.db.session() as s:
                 s.add(m.RecordingClaimRow(recording_id=recording_id, claims=0))

@@ -150,9 +150,10 @@ def _write_refused(db: Database, exc: OperationalError) -> Exception | None:
     code = getattr(exc.orig, "sqlite_errorcode", None)
     if code is not None and code & 0xFF == _SQLITE_READONLY:
         return DatabaseError(
-            f"The clinic database {db.display_url} may be read but not written (the file or its "
+            "The clinic database {display_url} may be read but not written (the file or its "
             "folder is read-only, or marked immutable); nothing was changed. Make it writable "
             "again (its permissions, or `chattr -i` on Linux), or open a copy.",
+            display_url=db.display_url,
             details="SQLITE_READONLY")
     if is_storage_full(exc):
         return StorageFull("The disk holding the clinic database is full: nothing of this "
@@ -170,16 +171,16 @@ def _prepare_sqlite_file(file: Path) -> None:
     from clinic_app.io.private import private_file, private_folder
 
     if file.is_dir():
-        raise NotADatabase(f"{file} is a folder; the clinic database is a file. Give a file "
-                           "name such as clinic.sqlite3.")
+        raise NotADatabase("{file} is a folder; the clinic database is a file. Give a file "
+                           "name such as clinic.sqlite3.", file=file)
     try:
         private_folder(file.parent)
         if not file.exists():
             private_file(file)
     except OSError as exc:
         raise DatabaseError(
-            f"The database {file} cannot be created there: {exc.strerror}. Choose a folder "
-            "you may write to."
+            "The database {file} cannot be created there: {strerror}. Choose a folder you may "
+            "write to.", file=file, strerror=exc.strerror
         ) from exc
 
 
@@ -189,7 +190,7 @@ def create_db_engine(url: str, **kwargs: Any) -> Engine:
         parsed = make_url(url)
     except ArgumentError as exc:
         raise NotADatabase(
-            f"The database address {url!r} is not a valid SQLAlchemy URL or file path.",
+            "The database address {url!r} is not a valid SQLAlchemy URL or file path.", url=url,
             details=str(exc),
         ) from exc
     # SQL parameters (notes, codes) never appear in an error message, a traceback or a log
@@ -206,8 +207,9 @@ def create_db_engine(url: str, **kwargs: Any) -> Engine:
         return create_engine(parsed, pool_pre_ping=True, **kwargs)
     except (ImportError, SQLAlchemyError) as exc:
         raise NotADatabase(
-            f"The database driver for {parsed.get_backend_name()} is not installed or the URL "
-            "is wrong; for PostgreSQL use postgresql+psycopg://user:password@host/dbname.",
+            "The database driver for {parsed} is not installed or the URL is wrong; for "
+            "PostgreSQL use postgresql+psycopg://user:password@host/dbname.",
+            parsed=parsed.get_backend_name(),
             details=str(exc),
         ) from exc
 
@@ -255,15 +257,16 @@ def open_database(
     except OperationalError as exc:
         engine.dispose()
         raise DatabaseError(
-            f"The database {db.display_url} cannot be opened; check that the file or server is "
-            "reachable and that you may write to it.",
+            "The database {display_url} cannot be opened; check that the file or server is "
+            "reachable and that you may write to it.", display_url=db.display_url,
             details=str(exc),
         ) from exc
     except SQLAlchemyError as exc:  # e.g. "file is not a database"
         engine.dispose()
         raise NotADatabase(
-            f"{db.display_url} is not a clinic database this application can read; choose "
-            "the clinic database file, or a new file name to start an empty one.",
+            "{display_url} is not a clinic database this application can read; choose the "
+            "clinic database file, or a new file name to start an empty one.",
+            display_url=db.display_url,
             details=str(exc),
         ) from exc
     except BaseException:

@@ -64,7 +64,8 @@ class MeasuresRepository:
         InvalidInput if the payload is not strict JSON (NaN must be encoded by the caller);
         DatabaseError if the database refuses the write (read-only file, lost server)."""
         if len(key) != KEY_LENGTH:
-            raise InvalidInput(f"A stored-measures key is {KEY_LENGTH} characters, not {len(key)}.")
+            raise InvalidInput("A stored-measures key is {key_length} characters, not {key}.",
+                               key_length=KEY_LENGTH, key=len(key))
         try:
             data = json.loads(json.dumps(dict(payload), allow_nan=False))
         except (TypeError, ValueError) as exc:
@@ -74,8 +75,8 @@ class MeasuresRepository:
         try:
             with self.db.session() as s:
                 if s.scalar(select(m.RunRow.id).where(m.RunRow.id == run_id)) is None:
-                    raise NotFound(f"There is no processing run {run_id}; its measures were not "
-                                   "stored.")
+                    raise NotFound("There is no processing run {run_id}; its measures were not "
+                                   "stored.", run_id=run_id)
                 values = {"run_id": run_id, "key": key, "payload": data, "computed_at": now}
                 if s.get_bind().dialect.name == "postgresql":
                     pg = pg_insert(m.RunMeasuresRow).values(**values)
@@ -95,5 +96,5 @@ class MeasuresRepository:
                 if stale:
                     s.execute(delete(m.RunMeasuresRow).where(m.RunMeasuresRow.id.in_(stale)))
         except SQLAlchemyError as exc:
-            raise DatabaseError(f"The measures of run {run_id} could not be stored; nothing "
-                                "was changed.", details=str(exc)) from exc
+            raise DatabaseError("The measures of run {run_id} could not be stored; nothing was "
+                                "changed.", run_id=run_id, details=str(exc)) from exc

@@ -117,8 +117,9 @@ def check_not_newer(db: Database) -> None:
             found = None
         if found is None:
             raise DatabaseTooNew(
-                "This clinic database was written by a newer version of clinic_app "
-                f"(schema {rev}); install that version or newer to open it. Nothing was changed.",
+                "This clinic database was written by a newer version of clinic_app (schema "
+                "{rev}); install that version or newer to open it. Nothing was changed.",
+                rev=rev,
                 details=f"known head: {known.get_current_head()}",
             )
 

@@ -24,12 +24,13 @@ from clinic_app.persistence import convert
 from clinic_app.persistence import models as m
 
 
-def _flush_unique(s: Session, message: str) -> None:
-    """Flush, turning a unique-key violation (e.g. a concurrent insert) into DuplicateError."""
+def _flush_unique(s: Session, template: str, **fields: object) -> None:
+    """Flush, turning a unique-key violation (e.g. a concurrent insert) into DuplicateError
+    (`template` and `fields` as every ClinicError takes them)."""
     try:
         s.flush()
     except IntegrityError as exc:
-        raise DuplicateError(message, details=str(exc.orig)) from exc
+        raise DuplicateError(template, details=str(exc.orig), **fields) from exc
 
 
 # -- patients -------------------------------------------------------------------------------
@@ -38,7 +39,8 @@ def _flush_unique(s: Session, message: str) -> None:
 def patient_row(s: Session, code: str) -> m.PatientRow:
     row = s.scalars(select(m.PatientRow).where(m.PatientRow.code == code)).one_or_none()
     if row is None:
-        raise NotFound(f"There is no patient with code {code!r}; see `clinic-app patients list`.")
+        raise NotFound("There is no patient with code {code!r}; see `clinic-app patients list`.",
+                       code=code)
     return row
 
 
@@ -65,7 +67,7 @@ def insert_patient(s: Session, **values: Any) -> Patient:
     now = m.utcnow()
     row = m.PatientRow(created_at=now, updated_at=now, **values)
     s.add(row)
-    _flush_unique(s, f"A patient with code {values.get('code')!r} already exists.")
+    _flush_unique(s, "A patient with code {code!r} already exists.", code=values.get("code"))
     return convert.patient(row)
 
 
@@ -84,9 +86,10 @@ def update_patient(s: Session, code: str, changes: Mapping[str, Any]) -> tuple[P
         count = s.scalar(select(func.count()).select_from(m.SessionRow).where(column == row.id))
         if count:
             raise InvalidInput(
-                f"{row.code} takes part in {count} session(s) as the {row.role}; their role "
-                f"cannot become {new_role} while those sessions exist. If the role was entered "
-                "wrongly, register the person again under a new code with the right role.")
+                "{row_code} takes part in {count} session(s) as the {role}; their role cannot "
+                "become {new_role} while those sessions exist. If the role was entered "
+                "wrongly, register the person again under a new code with the right role.",
+                row_code=row.code, count=count, role=row.role, new_role=new_role)
     for key, value in changes.items():
         setattr(row, key, value)
     row.updated_at = m.utcnow()
@@ -116,7 +119,7 @@ def list_patients(
 def height_row(s: Session, height_id: int) -> m.HeightRow:
     row = s.get(m.HeightRow, height_id)
     if row is None:
-        raise NotFound(f"There is no height record {height_id}.")
+        raise NotFound("There is no height record {height_id}.", height_id=height_id)
     return row
 
 
@@ -170,7 +173,8 @@ def heights_of(s: Session, patient_id: int) -> list[HeightRecord]:
 def session_row(s: Session, session_id: int) -> m.SessionRow:
     row = s.get(m.SessionRow, session_id)
     if row is None:
-        raise NotFound(f"There is no therapy session {session_id}; see `clinic-app sessions list`.")
+        raise NotFound("There is no therapy session {session_id}; see `clinic-app sessions "
+                       "list`.", session_id=session_id)
     return row
 
 
@@ -211,7 +215,8 @@ def insert_recording(s: Session, **values: Any) -> SessionRecording:
 def recording(s: Session, recording_id: int) -> SessionRecording:
     row = s.get(m.RecordingRow, recording_id)
     if row is None:
-        raise NotFound(f"There is no recording {recording_id}; see `clinic-app recordings list`.")
+        raise NotFound("There is no recording {recording_id}; see `clinic-app recordings list`.",
+                       recording_id=recording_id)
     return convert.recording(row)
 
 
@@ -258,7 +263,7 @@ def insert_camera(s: Session, camera: Camera) -> Camera:
         calibration=camera.calibration,
     )
     s.add(row)
-    _flush_unique(s, f"A camera named {camera.name!r} already exists.")
+    _flush_unique(s, "A camera named {camera_name!r} already exists.", camera_name=camera.name)
     return convert.camera(row)
 
 
@@ -267,7 +272,7 @@ def update_camera_calibration(s: Session, camera_id: int, intrinsics: CameraIntr
     """Replace a camera's intrinsics and their provenance (one transaction with the caller's)."""
     row = s.get(m.CameraRow, camera_id)
     if row is None:
-        raise NotFound(f"There is no camera {camera_id}.")
+        raise NotFound("There is no camera {camera_id}.", camera_id=camera_id)
     k = intrinsics
     row.fx, row.fy = (k.fx, k.fy) if k else (None, None)
     row.cx, row.cy = (k.cx, k.cy) if k else (None, None)
@@ -280,7 +285,7 @@ def update_camera_calibration(s: Session, camera_id: int, intrinsics: CameraIntr
 def set_recording_camera(s: Session, recording_id: int, camera_id: int | None) -> None:
     row = s.get(m.RecordingRow, recording_id)
     if row is None:
-        raise NotFound(f"There is no recording {recording_id}.")
+        raise NotFound("There is no recording {recording_id}.", recording_id=recording_id)
     row.camera_id = camera_id
     s.flush()
 

@@ -35,8 +35,9 @@ def decode(payload: bytes, frames: int, joints: int) -> tuple[np.ndarray, np.nda
     """(times (F,), joints (F, J, 3)); DatabaseError if the payload is not what the row says."""
     want = frames * 8 + frames * joints * 12
     if frames < 1 or joints < 1 or want > MAX_PAYLOAD_BYTES:
-        raise DatabaseError(f"A stored reference claims {frames} frames of {joints} joints, "
-                            "which this application does not read; import it again.")
+        raise DatabaseError("A stored reference claims {frames} frames of {joints} joints, "
+                            "which this application does not read; import it again.",
+                            frames=frames, joints=joints)
     try:
         inflater = zlib.decompressobj()
         raw = inflater.decompress(payload, want + 1)
@@ -89,8 +90,9 @@ class ReferenceRepository:
     def _row(self, s: Session, reference_id: int) -> m.ReferenceSeriesRow:
         row = s.get(m.ReferenceSeriesRow, int(reference_id))
         if row is None:
-            raise NotFound(f"There is no stored reference {reference_id}; see `clinic-app "
-                           "references list`.")
+            raise NotFound("There is no stored reference {reference_id}; see `clinic-app "
+                           "references list`.",
+                           reference_id=reference_id)
         return row
 
     def load(self, reference_id: int) -> tuple[ReferenceSeries, np.ndarray, np.ndarray]:

@@ -59,7 +59,7 @@ def run_row(session: Session, run_id: int, *, lock: bool = False) -> m.RunRow:
         stmt = stmt.with_for_update()
     row = session.scalars(stmt).one_or_none()
     if row is None:
-        raise NotFound(f"There is no processing run {run_id}.")
+        raise NotFound("There is no processing run {run_id}.", run_id=run_id)
     return row
 
 
@@ -82,7 +82,8 @@ class RunRepository:
         placement = PlacementMethod(placement)
         with self.db.session() as s:
             if s.get(m.RecordingRow, recording_id) is None:
-                raise NotFound(f"There is no recording {recording_id}; import it first.")
+                raise NotFound("There is no recording {recording_id}; import it first.",
+                               recording_id=recording_id)
             row = m.RunRow(
                 recording_id=recording_id,
                 backend=backend,

@@ -36,16 +36,19 @@ def _validated(chunk: TrackChunk, frame_start: int, frame_stop: int) -> codec.Ch
         n, _ = codec.check_shapes(arrays)
     except ValueError as exc:
         raise InvalidInput(
-            f"Track {chunk.track_id}'s skeleton chunk is malformed: {exc}; nothing was stored."
+            "Track {track_id}'s skeleton chunk is malformed: {exc}; nothing was stored.",
+            track_id=chunk.track_id, exc=exc
         ) from exc
     f = arrays.frames
     if n and (f[0] < frame_start or f[-1] >= frame_stop or np.any(np.diff(f) <= 0)):
         raise InvalidInput(
-            f"Track {chunk.track_id}'s frames must rise strictly within [{frame_start}, "
-            f"{frame_stop}); nothing was stored."
+            "Track {track_id}'s frames must rise strictly within [{frame_start}, "
+            "{frame_stop}); nothing was stored.",
+            track_id=chunk.track_id, frame_start=frame_start, frame_stop=frame_stop
         )
     if chunk.role not in TRACK_ROLES:
-        raise InvalidInput(f"Track role must be one of {', '.join(TRACK_ROLES)}, not {chunk.role!r}.")
+        raise InvalidInput("Track role must be one of {track_roles}, not {role!r}.",
+                           track_roles=', '.join(TRACK_ROLES), role=chunk.role)
     return arrays
 
 
@@ -75,12 +78,14 @@ class SkeletonRepository:
         nothing of the chunk is kept.
         """
         if frame_stop <= frame_start:
-            raise InvalidInput(f"A chunk must cover at least one frame ({frame_start}..{frame_stop}).")
+            raise InvalidInput("A chunk must cover at least one frame "
+                               "({frame_start}..{frame_stop}).",
+                               frame_start=frame_start, frame_stop=frame_stop)
         state = resume_state_json(resume_state)
         if frame_times_s is not None and np.asarray(frame_times_s).size != frame_stop - frame_start:
-            raise InvalidInput(f"A chunk of frames {frame_start}..{frame_stop} needs "
-                               f"{frame_stop - frame_start} frame times, not "
-                               f"{np.asarray(frame_times_s).size}.")
+            raise InvalidInput("A chunk of frames {frame_start}..{frame_stop} needs "
+                               "{frame_stop2} frame times, not {size}.",
+                               frame_start=frame_start, frame_stop=frame_stop, frame_stop2=frame_stop - frame_start, size=np.asarray(frame_times_s).size)
         encoded = []
         for chunk in tracks:
             arrays = _validated(chunk, frame_start, frame_stop)
@@ -92,8 +97,9 @@ class SkeletonRepository:
             run = run_row(s, run_id, lock=True)
             if run.frames_done != frame_start:
                 raise DatabaseError(
-                    f"Run {run_id} has {run.frames_done} frames stored, so the next chunk must "
-                    f"start there, not at frame {frame_start}; nothing was stored."
+                    "Run {run_id} has {frames_done} frames stored, so the next chunk must "
+                    "start there, not at frame {frame_start}; nothing was stored.",
+                    run_id=run_id, frames_done=run.frames_done, frame_start=frame_start
                 )
             existing = {
                 t.track_id: t for t in s.scalars(select(m.TrackRow).where(m.TrackRow.run_id == run_id))
@@ -113,9 +119,10 @@ class SkeletonRepository:
                     existing[chunk.track_id] = row
                 elif row.joint_count != arrays.n_joints or row.convention != chunk.convention:
                     raise InvalidInput(
-                        f"Track {chunk.track_id} was stored as {row.convention} with "
-                        f"{row.joint_count} joints; this chunk has {chunk.convention} with "
-                        f"{arrays.n_joints}. Nothing was stored."
+                        "Track {track_id} was stored as {convention} with {joint_count} "
+                        "joints; this chunk has {convention2} with {n_joints}. Nothing was "
+                        "stored.",
+                        track_id=chunk.track_id, convention=row.convention, joint_count=row.joint_count, convention2=chunk.convention, n_joints=arrays.n_joints
                     )
                 row.role = chunk.role
                 row.role_cue = str(chunk.role_cue)
@@ -156,9 +163,11 @@ class SkeletonRepository:
             for track_id, decision in roles.items():
                 role, cue = decision[0], decision[1]
                 if track_id not in rows:
-                    raise NotFound(f"Run {run_id} has no track {track_id}.")
+                    raise NotFound("Run {run_id} has no track {track_id}.",
+                                   run_id=run_id, track_id=track_id)
                 if role not in TRACK_ROLES:
-                    raise InvalidInput(f"Track role must be one of {', '.join(TRACK_ROLES)}.")
+                    raise InvalidInput("Track role must be one of {track_roles}.",
+                                       track_roles=', '.join(TRACK_ROLES))
                 rows[track_id].role = role
                 rows[track_id].role_cue = str(RoleCue(cue))
                 if len(decision) >= 4 and decision[2] is not None:
@@ -168,7 +177,8 @@ class SkeletonRepository:
     def set_manual_role(self, run_id: int, track_id: int, role: str | None) -> TrackInfo:
         """The user's role for a track (None removes the override); audited for the child."""
         if role is not None and role not in TRACK_ROLES:
-            raise InvalidInput(f"A person's role must be one of {', '.join(TRACK_ROLES)}.")
+            raise InvalidInput("A person's role must be one of {track_roles}.",
+                               track_roles=', '.join(TRACK_ROLES))
         with self.db.session() as s:
             row = self._track_row(s, run_id, track_id)
             before = convert.track(row)
@@ -259,7 +269,8 @@ class SkeletonRepository:
             select(m.TrackRow).where(m.TrackRow.run_id == run_id, m.TrackRow.track_id == track_id)
         ).one_or_none()
         if row is None:
-            raise NotFound(f"Run {run_id} has no tracked person {track_id}.")
+            raise NotFound("Run {run_id} has no tracked person {track_id}.",
+                           run_id=run_id, track_id=track_id)
         return row
 
     @staticmethod
@@ -296,9 +307,9 @@ class SkeletonRepository:
                                              float(fps) if fps else 30.0)
         except (ValueError, TypeError, OverflowError) as exc:
             raise DatabaseError(
-                f"The stored skeletons of run {row.run_id}, person {row.track_id} are damaged "
-                "and cannot be read; process the recording again to replace them (the video "
-                "itself is untouched).", details=str(exc)) from None
+                "The stored skeletons of run {run_id}, person {track_id} are damaged and "
+                "cannot be read; process the recording again to replace them (the video itself "
+                "is untouched).", run_id=row.run_id, track_id=row.track_id, details=str(exc)) from None
         return SkeletonSeries(
             run_id=row.run_id,
             track_id=row.track_id,

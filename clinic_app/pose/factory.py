@@ -103,7 +103,8 @@ class BackendRegistry(Mapping[str, BackendDescriptor]):
             return self.descriptors[name]
         except KeyError:
             raise InvalidInput(
-                f"Unknown pose backend {name!r}; choose one of: {', '.join(sorted(self))}."
+                "Unknown pose backend {name!r}; choose one of: {value}.",
+                name=name, value=', '.join(sorted(self))
             ) from None
 
     def __iter__(self) -> Iterator[str]:

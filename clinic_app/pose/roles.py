@@ -100,8 +100,8 @@ class RoleParams:
             v = getattr(self, name)
             if len(v) != 3 or not all(0 <= int(c) <= 255 for c in v) or int(v[0]) > 180:
                 raise InvalidInput(
-                    f"The suit colour {name.split('_')[-1]} bound must be three numbers "
-                    "H (0-180), S (0-255), V (0-255)."
+                    "The suit colour {name} bound must be three numbers H (0-180), S (0-255), "
+                    "V (0-255).", name=name.split('_')[-1]
                 )
         if any(int(a) > int(b) for a, b in zip(self.suit_hsv_low, self.suit_hsv_high, strict=True)):
             raise InvalidInput("Each lower suit colour bound must be at most the upper one.")

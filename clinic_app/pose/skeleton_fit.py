@@ -102,7 +102,8 @@ def fit_index(convention: str) -> tuple[np.ndarray, np.ndarray]:
         sources = FIT_SOURCES[convention]
     except KeyError:
         raise InvalidInput(
-            f"Fitted placement does not know the {convention} skeleton yet; use metric-height."
+            "Fitted placement does not know the {convention} skeleton yet; use metric-height.",
+            convention=convention
         ) from None
     rows, seen = [], []
     for name in FIT_JOINTS:
@@ -168,7 +169,8 @@ def fit_skeleton(
     started = time.perf_counter()
     if not (0.5 <= float(height_m) <= 2.5):
         raise InvalidInput(
-            f"A recorded height of {float(height_m):.2f} m cannot be fitted; enter it in metres."
+            "A recorded height of {height_m:.2f} m cannot be fitted; enter it in metres.",
+            height_m=float(height_m)
         )
     height_m = float(height_m) * FIT_STATURE_SCALE.get(convention, 1.0)
     idx, seen = fit_index(convention)

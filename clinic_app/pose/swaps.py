@@ -47,7 +47,8 @@ def _torso_pairs(convention: str, n_joints: int) -> list[tuple[int, int]]:
     except (ImportError, KeyError, InvalidInput):
         if n_joints == 33:  # blazepose33
             return [(11, 12), (23, 24)]
-        raise InvalidInput(f"The convention {convention} names no shoulders and hips.") from None
+        raise InvalidInput("The convention {convention} names no shoulders and hips.",
+                           convention=convention) from None
 
 
 def orientation(person: PersonFrame, pairs: list[tuple[int, int]]) -> float:

@@ -42,7 +42,8 @@ _STATE_VERSION = 1
 def _convention(convention: str, n_joints: int) -> JointConvention:
     conv = get_convention(convention)
     if conv.num_joints != n_joints:
-        raise InvalidInput(f"A {convention} skeleton has {conv.num_joints} joints, not {n_joints}.")
+        raise InvalidInput("A {convention} skeleton has {num_joints} joints, not {n_joints}.",
+                           convention=convention, num_joints=conv.num_joints, n_joints=n_joints)
     return conv
 
 

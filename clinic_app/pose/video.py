@@ -48,11 +48,14 @@ class FrameSource:
         self.path = Path(path)
         self.info: VideoInfo = probe_video(self.path)
         if start_frame < 0:
-            raise InvalidInput(f"The start frame must be 0 or more, not {start_frame}.")
+            raise InvalidInput("The start frame must be 0 or more, not {start_frame}.",
+                               start_frame=start_frame)
         if max_long_side is not None and max_long_side < 16:
-            raise InvalidInput(f"The long side limit must be at least 16 px, not {max_long_side}.")
+            raise InvalidInput("The long side limit must be at least 16 px, not "
+                               "{max_long_side}.",
+                               max_long_side=max_long_side)
         if step < 1:
-            raise InvalidInput(f"The analysis step must be 1 frame or more, not {step}.")
+            raise InvalidInput("The analysis step must be 1 frame or more, not {step}.", step=step)
         self.start_frame = int(start_frame)
         #: only frames whose index is a multiple of `step` are yielded (an analysis rate of
         #: fps / step); the others are decoded (later frames need them) but not converted
@@ -112,8 +115,9 @@ class FrameSource:
             if index < self.info.frame_count - FRAME_COUNT_SLACK:
                 self._put(
                     RecordingError(
-                        f"{self.path.name} is truncated or damaged: only {index} of its "
-                        f"{self.info.frame_count} frames could be read."
+                        "{path_name} is truncated or damaged: only {index} of its "
+                        "{frame_count} frames could be read.",
+                        path_name=self.path.name, index=index, frame_count=self.info.frame_count
                     )
                 )
                 return
@@ -180,8 +184,9 @@ def analysis_step(fps: float, analysis_fps: float | None) -> int:
     if analysis_fps is None or analysis_fps >= fps:
         return 1
     if not analysis_fps > 0:
-        raise InvalidInput(f"The analysis rate must be more than 0 frames per second, not "
-                           f"{analysis_fps:g}.")
+        raise InvalidInput("The analysis rate must be more than 0 frames per second, not "
+                           "{analysis_fps:g}.",
+                           analysis_fps=analysis_fps)
     import math
 
     return max(1, math.ceil(fps / analysis_fps - 1e-9))

@@ -249,8 +249,8 @@ def check_lang(lang: str) -> str:
     from clinic_app.domain.errors import InvalidInput
 
     if lang not in LANGUAGES:
-        raise InvalidInput(f"The report language must be one of {', '.join(LANGUAGES)}, "
-                           f"not {lang!r}.")
+        raise InvalidInput("The report language must be one of {languages}, not {lang!r}.",
+                           languages=', '.join(LANGUAGES), lang=lang)
     return lang
 
 

@@ -124,14 +124,15 @@ def _run_child(mode: str, scenes: Sequence[Scene], faces: np.ndarray, size: tupl
                                   capture_output=True, text=True, timeout=timeout_s,
                                   env=dict(os.environ))
         except subprocess.TimeoutExpired:
-            raise MeshViewUnavailable(f"open3d gave no {mode} within {timeout_s:g} s.") from None
+            raise MeshViewUnavailable("open3d gave no {mode} within {timeout_s:g} s.",
+                                      mode=mode, timeout_s=timeout_s) from None
     if proc.returncode != 0 or "MESH_VIEW_DONE" not in proc.stdout:
         lines = [x for x in (proc.stderr or proc.stdout).strip().splitlines() if x.strip()]
         tail = " | ".join(lines[-3:])[:400]
         what = "render offscreen" if mode == "render" else "open a 3D window"
         raise MeshViewUnavailable(
-            f"open3d cannot {what} on this computer (exit {proc.returncode}); the skeleton "
-            "views still show the run.", details=tail)
+            "open3d cannot {what} on this computer (exit {returncode}); the skeleton views "
+            "still show the run.", what=what, returncode=proc.returncode, details=tail)
 
 
 def render_pngs(scenes: Sequence[tuple[Sequence[np.ndarray], Sequence[str] | None]],

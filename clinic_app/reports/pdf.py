@@ -203,15 +203,16 @@ def write_report_pdf(data: ReportData, path: str | os.PathLike[str]) -> Path:
     from reportlab.platypus import PageBreak, SimpleDocTemplate
 
     if not data.sessions:
-        raise ReportError(f"There is nothing to report for {data.child_code}: no processed "
-                          "session in the chosen period.")
+        raise ReportError("There is nothing to report for {child_code}: no processed session "
+                          "in the chosen period.",
+                          child_code=data.child_code)
     if data.paper not in PAPER_SIZES:
-        raise ReportError(f"The paper size must be a4 or letter, not {data.paper!r}.")
+        raise ReportError("The paper size must be a4 or letter, not {paper!r}.", paper=data.paper)
     i18n.check_lang(data.lang)
     target = Path(path).expanduser()
     if not target.parent.is_dir():
-        raise ReportError(f"The folder {target.parent} does not exist; choose where to save the "
-                          "report.")
+        raise ReportError("The folder {parent} does not exist; choose where to save the report.",
+                          parent=target.parent)
     register_fonts()
     st = styles()
     pagesize = A4 if data.paper == "a4" else LETTER

@@ -48,8 +48,8 @@ def write_validation_pdf(report: Any, path: str | os.PathLike[str]) -> Path:
 
     target = Path(path).expanduser()
     if not target.parent.is_dir():
-        raise ReportError(f"The folder {target.parent} does not exist; choose where to save the "
-                          "validation report.")
+        raise ReportError("The folder {parent} does not exist; choose where to save the "
+                          "validation report.", parent=target.parent)
     st = getSampleStyleSheet()
     story: list[Any] = [
         Paragraph("Validation against a reference", st["Title"]),

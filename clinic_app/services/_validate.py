@@ -22,8 +22,9 @@ def code(value: Any) -> str:
     text = str(value or "").strip()
     if not _CODE.match(text):
         raise InvalidInput(
-            f"The patient code {text!r} is not valid: use 1 to 32 letters, digits, '-', '_' or "
-            "'.', starting with a letter or digit (a pseudonym such as C017, never a name)."
+            "The patient code {text!r} is not valid: use 1 to 32 letters, digits, '-', '_' or "
+            "'.', starting with a letter or digit (a pseudonym such as C017, never a name).",
+            text=text
         )
     return text
 
@@ -39,9 +40,9 @@ def new_code(value: Any) -> str:
     text = str(value or "").strip()
     if len(text) > 16 or not _NEW_CODE.match(text) or _WORDLIKE.search(text):
         raise InvalidInput(
-            f"The patient code {text[:40]!r} is not a pseudonym this clinic accepts: use 1 to 16 "
+            "The patient code {text!r} is not a pseudonym this clinic accepts: use 1 to 16 "
             "capital letters and digits, in groups joined by dashes (for example C017 or "
-            "T-PJ): a pseudonym, never a name."
+            "T-PJ): a pseudonym, never a name.", text=text[:40]
         )
     return text
 
@@ -51,7 +52,8 @@ def role(value: Any) -> Role:
         return Role(str(value).strip().lower())
     except ValueError:
         raise InvalidInput(
-            f"The role {value!r} is not known: use {' or '.join(r.value for r in Role)}."
+            "The role {value!r} is not known: use {role}.",
+            value=value, role=' or '.join(r.value for r in Role)
         ) from None
 
 
@@ -62,7 +64,8 @@ def sex(value: Any) -> Sex | None:
         return Sex(str(value).strip().lower())
     except ValueError:
         raise InvalidInput(
-            f"The sex {value!r} is not known: use {', '.join(s.value for s in Sex)} or leave it out."
+            "The sex {value!r} is not known: use {sex} or leave it out.",
+            value=value, sex=', '.join(s.value for s in Sex)
         ) from None
 
 
@@ -71,8 +74,8 @@ def height_source(value: Any) -> HeightSource:
         return HeightSource(str(value).strip().lower())
     except ValueError:
         raise InvalidInput(
-            f"The height source {value!r} is not known: use "
-            f"{' or '.join(s.value for s in HeightSource)}."
+            "The height source {value!r} is not known: use {heightsource}.",
+            value=value, heightsource=' or '.join(s.value for s in HeightSource)
         ) from None
 
 
@@ -89,12 +92,14 @@ def past_date(value: Any, what: str) -> dt.date:
             value = dt.date.fromisoformat(value.strip())
         except ValueError:
             raise InvalidInput(
-                f"The {what} {value!r} is not a date; write it as YYYY-MM-DD, e.g. 2026-03-14."
+                "The {what} {value!r} is not a date; write it as YYYY-MM-DD, e.g. 2026-03-14.",
+                what=what, value=value
             ) from None
     if not isinstance(value, dt.date):
-        raise InvalidInput(f"The {what} must be a date (YYYY-MM-DD).")
+        raise InvalidInput("The {what} must be a date (YYYY-MM-DD).", what=what)
     if value > today():
-        raise InvalidInput(f"The {what} {value.isoformat()} is in the future; check the date.")
+        raise InvalidInput("The {what} {value} is in the future; check the date.",
+                           what=what, value=value.isoformat())
     return value
 
 
@@ -106,11 +111,12 @@ def birth_year_month(value: Any) -> str | None:
     match = _YEAR_MONTH.match(text)
     if not match or not 1 <= int(match.group(2)) <= 12 or int(match.group(1)) < 1900:
         raise InvalidInput(
-            f"The birth month {text!r} is not valid; write year and month as YYYY-MM, e.g. 2019-04."
+            "The birth month {text!r} is not valid; write year and month as YYYY-MM, e.g. "
+            "2019-04.", text=text
         )
     now = today()
     if (int(match.group(1)), int(match.group(2))) > (now.year, now.month):
-        raise InvalidInput(f"The birth month {text} is in the future; check the date.")
+        raise InvalidInput("The birth month {text} is in the future; check the date.", text=text)
     return text
 
 
@@ -131,8 +137,10 @@ def text(value: Any, what: str, max_len: int) -> str:
     cannot store one, and no keyboard types one: it comes from a pasted binary)."""
     result = "" if value is None else str(value)
     if len(result) > max_len:
-        raise InvalidInput(f"The {what} is too long ({len(result)} characters; at most {max_len}).")
+        raise InvalidInput("The {what} is too long ({result} characters; at most {max_len}).",
+                           what=what, result=len(result), max_len=max_len)
     if "\x00" in result:
-        raise InvalidInput(f"The {what} holds a NUL character (from pasted binary data); type "
-                           "or paste it again as plain text.")
+        raise InvalidInput("The {what} holds a NUL character (from pasted binary data); type "
+                           "or paste it again as plain text.",
+                           what=what)
     return result

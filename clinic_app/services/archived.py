@@ -24,7 +24,7 @@ def refuse_archived(patient: Patient, include_archived: bool, what: str) -> None
     """
     if patient.archived and not include_archived:
         raise ArchivedPatient(
-            f"{patient.code} is archived and left out of {what}: add --include-archived to "
-            f"include them, or restore the record first (clinic-app patients archive "
-            f"{patient.code} --restore)."
+            "{patient_code} is archived and left out of {what}: add --include-archived to "
+            "include them, or restore the record first (clinic-app patients archive "
+            "{patient_code} --restore).", patient_code=patient.code, what=what
         )

@@ -53,8 +53,9 @@ def check_depth(depth_m: float) -> float:
     z = float(depth_m)
     if not MIN_DEPTH_M <= z <= MAX_DEPTH_M:
         raise InvalidInput(
-            f"A depth of {z:g} m is outside {MIN_DEPTH_M:g}-{MAX_DEPTH_M:g} m; enter the distance "
-            "from the camera to the person in metres."
+            "A depth of {z:g} m is outside {min_depth_m:g}-{max_depth_m:g} m; enter the "
+            "distance from the camera to the person in metres.",
+            z=z, min_depth_m=MIN_DEPTH_M, max_depth_m=MAX_DEPTH_M
         )
     return z
 
@@ -81,13 +82,15 @@ def detect_people(video_path: str | os.PathLike[str], frame_index: int,
     cap = cv2.VideoCapture(str(video_path))
     try:
         if not cap.isOpened():
-            raise RecordingError(f"{Path(video_path).name} cannot be opened as a video.")
+            raise RecordingError("{video_path_name} cannot be opened as a video.",
+                                 video_path_name=Path(video_path).name)
         cap.set(cv2.CAP_PROP_POS_FRAMES, int(frame_index))
         ok, frame = cap.read()
     finally:
         cap.release()
     if not ok or frame is None:
-        raise RecordingError(f"Frame {frame_index} of {Path(video_path).name} cannot be read.")
+        raise RecordingError("Frame {frame_index} of {video_path_name} cannot be read.",
+                             frame_index=frame_index, video_path_name=Path(video_path).name)
     own = estimator is None
     if estimator is None:
         from clinic_app.pose.factory import create_estimator
@@ -171,7 +174,7 @@ def checkerboard_intrinsics(images: Sequence[str | os.PathLike[str] | np.ndarray
     for item in images:
         img = item if isinstance(item, np.ndarray) else cv2.imread(str(item))
         if img is None:
-            raise RecordingError(f"The image {item} cannot be read.")
+            raise RecordingError("The image {item} cannot be read.", item=item)
         gray = img if img.ndim == 2 else cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
         if size is not None and gray.shape[::-1] != size:
             raise InvalidInput("All checkerboard photos must have the same size (same camera, same setting).")
@@ -184,8 +187,10 @@ def checkerboard_intrinsics(images: Sequence[str | os.PathLike[str] | np.ndarray
         img_pts.append(corners)
     if len(obj_pts) < 3 or size is None:
         raise FittingError(
-            f"The checkerboard was found in {len(obj_pts)} of {len(images)} photos; at least 3 are "
-            f"needed. Check the inner corner count ({cols} x {rows}) and that the whole board is in view."
+            "The checkerboard was found in {obj_pts} of {images} photos; at least 3 are "
+            "needed. Check the inner corner count ({cols} x {rows}) and that the whole board "
+            "is in view.",
+            obj_pts=len(obj_pts), images=len(images), cols=cols, rows=rows
         )
     rms, k, dist, _r, _t = cv2.calibrateCamera(obj_pts, img_pts, size, None, None)
     w, h = size

@@ -39,7 +39,8 @@ def camera_by_name(db: Database, name: str) -> Camera:
     except NotFound:
         known = [c.name for c in records.list_cameras(db)]
         listed = ", ".join(known) if known else "none yet (add one with `clinic-app cameras add`)"
-        raise NotFound(f"There is no camera {name!r}. Known cameras: {listed}.") from None
+        raise NotFound("There is no camera {name!r}. Known cameras: {listed}.",
+                       name=name, listed=listed) from None
 
 
 def _placement_for(db: Database, recording: SessionRecording, run: ProcessingRun
@@ -121,8 +122,9 @@ def _camera_observations(db: Database, camera: Camera, size: tuple[int, int]
     recordings = [r for r in records.list_recordings(db, include_archived=True)
                   if r.camera_id == camera.id]
     if not recordings:
-        raise InvalidInput(f"No recording is filmed by camera {camera.name!r}; attach it to "
-                           "recordings with `clinic-app recordings set-camera` first.")
+        raise InvalidInput("No recording is filmed by camera {camera_name!r}; attach it to "
+                           "recordings with `clinic-app recordings set-camera` first.",
+                           camera_name=camera.name)
     for recording in recordings:
         run = runs.latest_done_run(int(recording.id or 0))
         if run is None:
@@ -130,9 +132,10 @@ def _camera_observations(db: Database, camera: Camera, size: tuple[int, int]
         heights = run.parameters.get("heights_m") or {}
         sx, sy = size[0] / recording.width, size[1] / recording.height
         if abs(sx / sy - 1) > 0.005:
-            raise InvalidInput(f"Recording {recording.id} is {recording.width}x{recording.height}"
-                               f" px, another shape than camera {camera.name!r}'s {size[0]}x"
-                               f"{size[1]}: one camera records one frame shape.")
+            raise InvalidInput("Recording {recording_id} is {width}x{height} px, another shape "
+                               "than camera {camera_name!r}'s {size}x{size2}: one camera "
+                               "records one frame shape.",
+                               recording_id=recording.id, width=recording.width, height=recording.height, camera_name=camera.name, size=size[0], size2=size[1])
         for info in skeletons.tracks(int(run.id or 0)):
             height = heights.get(info.manual_role or info.role)
             if height is None:
@@ -148,8 +151,9 @@ def _camera_observations(db: Database, camera: Camera, size: tuple[int, int]
         used_runs.append(int(run.id or 0))
         sessions.append(int(recording.session_id))
     if not used_runs:
-        raise InvalidInput(f"No recording of camera {camera.name!r} has been processed yet; "
-                           "process one (`clinic-app process`) and calibrate again.")
+        raise InvalidInput("No recording of camera {camera_name!r} has been processed yet; "
+                           "process one (`clinic-app process`) and calibrate again.",
+                           camera_name=camera.name)
     return StandingObservations.concatenate(parts), used_runs, sorted(set(sessions))
 
 
@@ -169,9 +173,9 @@ def calibrate_camera_from_people(db: Database, camera_name: str, *, replace: boo
 
     camera = camera_by_name(db, camera_name)
     if camera.calibrated:
-        raise InvalidInput(f"Camera {camera.name!r} is calibrated "
-                           f"({camera.calibration_source or 'manual'}); that calibration is "
-                           "better than an estimate from the people and is kept.")
+        raise InvalidInput("Camera {camera_name!r} is calibrated ({value}); that calibration "
+                           "is better than an estimate from the people and is kept.",
+                           camera_name=camera.name, value=camera.calibration_source or 'manual')
     recordings = [r for r in records.list_recordings(db, include_archived=True)
                   if r.camera_id == camera.id]
     if camera.width and camera.height:
@@ -179,15 +183,16 @@ def calibrate_camera_from_people(db: Database, camera_name: str, *, replace: boo
     elif recordings:
         size = (int(recordings[0].width), int(recordings[0].height))
     else:
-        raise InvalidInput(f"No recording is filmed by camera {camera.name!r}; attach it to "
-                           "recordings with `clinic-app recordings set-camera` first.")
+        raise InvalidInput("No recording is filmed by camera {camera_name!r}; attach it to "
+                           "recordings with `clinic-app recordings set-camera` first.",
+                           camera_name=camera.name)
     obs, used, sessions = _camera_observations(db, camera, size)
     kind = camera_kind(camera.kind)
     try:
         pose = fit_camera_from_people(obs, size, prior_focal_px=kind.focal_px(*size),
                                       prior_sd_log=kind.focal_sd_log, bootstrap=bootstrap)
     except FittingError as exc:
-        raise InvalidInput(exc.user_message, details=exc.details) from exc
+        raise InvalidInput(exc.template, details=exc.details, **exc.fields) from exc
     k = CameraIntrinsics(pose.focal_px, pose.focal_px, size[0] / 2, size[1] / 2, *size)
     evidence = {
         "method": "people of known height (single-view metrology)",

@@ -62,8 +62,8 @@ def intrinsics_for_frames(k: CameraIntrinsics, width: int, height: int,
         cropped = CameraIntrinsics(k.fx, k.fy, k.cx + dx, k.cy + dy, width, height)
         return cropped, (f"{size}: taken as the same picture cropped or padded at its edges "
                          "(the focal length kept, the centre moved).")
-    raise InvalidInput(f"{size}, another shape; calibrate the camera at this frame size or "
-                       "attach another camera.")
+    raise InvalidInput("{size}, another shape; calibrate the camera at this frame size or "
+                       "attach another camera.", size=size)
 
 
 @dataclass(frozen=True)
@@ -127,8 +127,9 @@ def choose_camera_model(db: Database, camera: Camera | None, width: int, height:
 
     choice = (focal_model or "auto").strip().lower()
     if choice not in FOCAL_MODEL_CHOICES:
-        raise InvalidInput(f"Unknown focal model {focal_model!r}; choose auto (the best the "
-                           "clinic has) or paper (the paper's Kinect set-up).")
+        raise InvalidInput("Unknown focal model {focal_model!r}; choose auto (the best the "
+                           "clinic has) or paper (the paper's Kinect set-up).",
+                           focal_model=focal_model)
     if choice == "paper":
         return CameraChoice("paper", PAPER_FOCAL_MODEL, None, None,
                             "The paper's focal model (its Kinect camera and body model) was "

@@ -138,7 +138,8 @@ def claimed_work(db_url: str, recording_id: int, options: ProcessingOptions,
     from clinic_app.services.processing import process_recording
 
     if not lease_s > 0:
-        raise InvalidInput(f"A claim's lease must be longer than 0 seconds, not {lease_s:g}.")
+        raise InvalidInput("A claim's lease must be longer than 0 seconds, not {lease_s:g}.",
+                           lease_s=lease_s)
     me, pid = worker_name(), os.getpid()
     db = open_database(db_url, upgrade=False)
     try:
@@ -195,15 +196,16 @@ def process_on_cluster(address: str, db_url: str, recording_ids: list[int],
     server database `db_url`; one outcome per recording, in the order they finished."""
     check_shared_database(db_url)
     if not lease_s > 0:
-        raise InvalidInput(f"A claim's lease must be longer than 0 seconds, not {lease_s:g}.")
+        raise InvalidInput("A claim's lease must be longer than 0 seconds, not {lease_s:g}.",
+                           lease_s=lease_s)
     distributed = distributed_module()
     try:
         client = distributed.Client(address, timeout=f"{connect_timeout_s}s")
     except (OSError, TimeoutError, ValueError) as exc:
         raise InvalidInput(
-            f"No Dask scheduler answered at {address}: start one with `clinic-app cluster "
+            "No Dask scheduler answered at {address}: start one with `clinic-app cluster "
             "scheduler` (and workers with `clinic-app cluster worker ADDRESS`) and check the "
-            "address.", details=repr(exc)) from exc
+            "address.", address=address, details=repr(exc)) from exc
     out: list[Outcome] = []
     with client:
         stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%dT%H%M%S%f")
@@ -243,7 +245,8 @@ def run_worker(address: str, *, slots: int = 1, name: str | None = None,
     import asyncio
 
     if not 1 <= slots <= 64:
-        raise InvalidInput(f"A worker processes 1 to 64 recordings at once, not {slots}.")
+        raise InvalidInput("A worker processes 1 to 64 recordings at once, not {slots}.",
+                           slots=slots)
     distributed = distributed_module()
 
     async def serve() -> None:
@@ -258,6 +261,7 @@ def run_worker(address: str, *, slots: int = 1, name: str | None = None,
     except KeyboardInterrupt:
         pass
     except OSError as exc:
-        raise InvalidInput(f"The Dask scheduler at {address} could not be reached; start it "
+        raise InvalidInput("The Dask scheduler at {address} could not be reached; start it "
                            "with `clinic-app cluster scheduler` and check the address.",
+                           address=address,
                            details=repr(exc)) from exc

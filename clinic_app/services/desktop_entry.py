@@ -35,8 +35,8 @@ def icon_file(kind: str = "svg") -> Path:
     """The application's icon (svg or png) as shipped; InvalidInput if this copy lacks it."""
     path = resources_dir() / "icons" / f"{APP_ID}.{kind}"
     if not path.is_file():
-        raise InvalidInput(f"The application icon {path} is missing from this installation; "
-                           "reinstall clinic_app.")
+        raise InvalidInput("The application icon {path} is missing from this installation; "
+                           "reinstall clinic_app.", path=path)
     return path
 
 

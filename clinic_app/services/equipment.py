@@ -16,6 +16,7 @@ from pathlib import Path
 from clinic_app.domain.errors import DuplicateError, InvalidInput, NotFound
 from clinic_app.domain.focal import FocalModel
 from clinic_app.domain.ids import stored_id
+from clinic_app.domain.sentence import Sentence
 from clinic_app.domain.sessions import Camera, CameraIntrinsics, SessionRecording
 from clinic_app.persistence import audit, records
 from clinic_app.persistence.database import Database
@@ -60,11 +61,11 @@ def import_recording(
 
             existing_id = stored_id(existing.id, "recording")
             named = recording_names(s, [existing_id]).get(existing_id)
-            where = (f"into {named.short()}" if named is not None
-                     else f"as recording {existing.id}")
+            where = (Sentence("into {recording}", recording=named.short()) if named is not None
+                     else Sentence("as recording {recording}", recording=existing.id))
             raise DuplicateError(
-                f"{file.name} was already imported {where}; the same file is not imported "
-                "twice.",
+                "{file_name} was already imported {where}; the same file is not imported twice.",
+                file_name=file.name, where=where,
                 details=named.details() if named is not None else None,
             )
         camera_id = None
@@ -125,7 +126,8 @@ MAX_IMAGE_SIDE_PX = 100_000
 def _camera_name(name: str) -> str:
     text = str(name or "").strip()
     if not text or len(text) > CAMERA_NAME_MAX:
-        raise InvalidInput(f"A camera name must be 1 to {CAMERA_NAME_MAX} characters.")
+        raise InvalidInput("A camera name must be 1 to {camera_name_max} characters.",
+                           camera_name_max=CAMERA_NAME_MAX)
     if any(ord(c) < 32 or ord(c) == 127 for c in text):
         raise InvalidInput("A camera name may not hold control characters (tabs, line breaks, "
                            "NUL); type it again.")
@@ -134,11 +136,13 @@ def _camera_name(name: str) -> str:
 
 def _positive(value: float | int | None, what: str) -> None:
     if value is not None and not (math.isfinite(float(value)) and float(value) > 0):
-        raise InvalidInput(f"The camera's {what} must be a positive number, not {value}.")
+        raise InvalidInput("The camera's {what} must be a positive number, not {value}.",
+                           what=what, value=value)
     if value is not None and what.startswith(("image", "width", "height")) and \
             float(value) > MAX_IMAGE_SIDE_PX:
-        raise InvalidInput(f"The camera's {what} of {value} px is beyond any camera (at most "
-                           f"{MAX_IMAGE_SIDE_PX:,} px); check the number.")
+        raise InvalidInput("The camera's {what} of {value} px is beyond any camera (at most "
+                           "{max_image_side_px:,} px); check the number.",
+                           what=what, value=value, max_image_side_px=MAX_IMAGE_SIDE_PX)
 
 
 def add_camera(
@@ -176,7 +180,7 @@ def add_camera(
             )
     with db.session() as s:
         if records.camera_by_name(s, name) is not None:
-            raise DuplicateError(f"A camera named {name!r} already exists.")
+            raise DuplicateError("A camera named {name!r} already exists.", name=name)
         return records.insert_camera(
             s, Camera(id=None, name=name, width=width, height=height,
                       intrinsics=intrinsics, distortion=dist, kind=kind,
@@ -194,7 +198,7 @@ def get_camera(db: Database, name_or_id: str | int) -> Camera:
             if cam is None and str(name_or_id).strip().isdigit():
                 cam = records.camera_by_id(s, int(name_or_id))
         if cam is None:
-            raise NotFound(f"There is no camera {name_or_id!r}.")
+            raise NotFound("There is no camera {name_or_id!r}.", name_or_id=name_or_id)
         return cam
 
 
@@ -223,16 +227,18 @@ def save_focal_model(db: Database, model: FocalModel, *, activate: bool = True) 
         raise InvalidInput("A focal model's slope and intercept must be finite numbers.")
     if model.slope <= 0:
         raise InvalidInput(
-            f"A focal model must grow with height (slope {model.slope:g} px/m is not positive)."
+            "A focal model must grow with height (slope {slope:g} px/m is not positive).",
+            slope=model.slope
         )
     if not model.name.strip():
         raise InvalidInput("A focal model needs a name.")
     if len(model.name) > FOCAL_NAME_MAX or "\x00" in model.name:
-        raise InvalidInput(f"A focal model's name must be 1 to {FOCAL_NAME_MAX} characters of "
-                           f"text ({len(model.name)} given).")
+        raise InvalidInput("A focal model's name must be 1 to {focal_name_max} characters of "
+                           "text ({model_name} given).",
+                           focal_name_max=FOCAL_NAME_MAX, model_name=len(model.name))
     with db.session() as s:
         if model.camera_id is not None and records.camera_by_id(s, model.camera_id) is None:
-            raise NotFound(f"There is no camera {model.camera_id}.")
+            raise NotFound("There is no camera {camera_id}.", camera_id=model.camera_id)
         return records.insert_focal_model(s, model, activate=activate)
 
 

@@ -43,7 +43,8 @@ def export_run_csv(db: Database, run_id: int, path: str | os.PathLike[str], *,
     series = SkeletonRepository(db).load_run_series(run_id, filtered=filtered)
     if not series:
         what = "filtered skeletons" if filtered else "skeletons"
-        raise NotFound(f"Run {run_id} has no {what} stored yet; process the recording first.")
+        raise NotFound("Run {run_id} has no {what} stored yet; process the recording first.",
+                       run_id=run_id, what=what)
     rows = 0
     with atomic_write(target, "w", newline="") as fh:
         writer = csv.writer(fh)
@@ -95,16 +96,19 @@ def export_person(db: Database, run_id: int, track_id: int, path: str | os.PathL
 
     suffix = Path(path).suffix.lower()
     if suffix not in PERSON_FORMATS:
-        raise InvalidInput(f"A person is exported as {', '.join(PERSON_FORMATS)}; "
-                           f"{Path(path).name} is none of these.")
+        raise InvalidInput("A person is exported as {person_formats}; {path_name} is none of "
+                           "these.",
+                           person_formats=', '.join(PERSON_FORMATS), path_name=Path(path).name)
     target = checked_output(db, path, overwrite=overwrite, what="the export",
                             example=f"person{suffix}")
     repo = SkeletonRepository(db)
     if track_id not in {t.track_id for t in repo.tracks(run_id)}:
-        raise NotFound(f"Run {run_id} has no person (track) {track_id}.")
+        raise NotFound("Run {run_id} has no person (track) {track_id}.",
+                       run_id=run_id, track_id=track_id)
     s = repo.load_series(run_id, track_id, filtered=filtered)
     if not s.valid.any():
-        raise NotFound(f"Person {track_id} of run {run_id} was never reconstructed.")
+        raise NotFound("Person {track_id} of run {run_id} was never reconstructed.",
+                       track_id=track_id, run_id=run_id)
     first, last = int(s.frames[s.valid][0]), int(s.frames[s.valid][-1])
     points = np.full((last - first + 1, s.joints_3d.shape[1], 3), np.nan)
     keep = s.valid & (s.frames >= first) & (s.frames <= last)

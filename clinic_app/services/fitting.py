@@ -54,8 +54,9 @@ def body_height_m(series: SkeletonSeries) -> float:
                                                    series.convention)))  # fmt: skip
     if not np.isfinite(st):
         raise FittingError(
-            f"Person {series.track_id} cannot be fitted: no height on record and no frame shows "
-            "legs, hips, shoulders and head; enter the person's height."
+            "Person {track_id} cannot be fitted: no height on record and no frame shows legs, "
+            "hips, shoulders and head; enter the person's height.",
+            track_id=series.track_id
         )
     return float(np.clip(st, 0.5, 2.5))
 
@@ -137,7 +138,7 @@ def fit_run(db: Database, run_id: int, *, task: TaskContext | None = None) -> Pr
     run = _finished(db, run_id)
     tracks = skeletons.tracks(run_id)
     if not tracks:
-        raise InvalidInput(f"Run {run_id} holds no person to fit.")
+        raise InvalidInput("Run {run_id} holds no person to fit.", run_id=run_id)
     recording = records.get_recording(db, run.recording_id)
     k = _intrinsics(db, run, recording)
     params = dict(run.parameters)
@@ -149,7 +150,8 @@ def fit_run(db: Database, run_id: int, *, task: TaskContext | None = None) -> Pr
     for n, info in enumerate(tracks):
         if task is not None:
             task.check_cancelled()
-            task.progress(n / len(tracks), f"Fitting person {info.track_id}'s skeleton")
+            task.progress(n / len(tracks), "Fitting person {track}'s skeleton",
+                          track=info.track_id)
         raw = skeletons.load_series(run_id, info.track_id)
         raw = fit_series(raw, k, heights.get(roles[info.track_id][0]), image_size)
         placed.append(raw)
@@ -161,5 +163,5 @@ def fit_run(db: Database, run_id: int, *, task: TaskContext | None = None) -> Pr
                         "roles": {str(t): r for t, (r, _) in sorted(roles.items())}}  # fmt: skip
     done = store_derived_run(db, run, tracks, placed, roles, derived, PlacementMethod.FITTED)
     if task is not None:
-        task.progress(1.0, f"Run {done.id} holds the fitted skeletons")
+        task.progress(1.0, "Run {run} holds the fitted skeletons", run=done.id)
     return done

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from clinic_app.domain.errors import FittingError, InvalidInput, NotFound
 from clinic_app.domain.focal import FocalModel
+from clinic_app.domain.sentence import Sentence
 from clinic_app.domain.sessions import Camera, CameraIntrinsics
 from clinic_app.persistence import records as rec
 from clinic_app.persistence.database import Database
@@ -43,9 +44,9 @@ def backend_body_stature_m(backend: str | BackendDescriptor) -> float:
     descriptor = get_backend(backend) if isinstance(backend, str) else backend
     if descriptor.body_stature_m is None:
         raise InvalidInput(
-            f"The body size of the pose backend {descriptor.name!r} is not known, so no focal "
-            "model can be derived for it; fit one from calibration samples with "
-            "`clinic-app focal fit`."
+            "The body size of the pose backend {descriptor_name!r} is not known, so no focal "
+            "model can be derived for it; fit one from calibration samples with `clinic-app "
+            "focal fit`.", descriptor_name=descriptor.name
         )
     return float(descriptor.body_stature_m)
 
@@ -67,9 +68,9 @@ def intrinsics_model(camera: Camera, backend: str | BackendDescriptor, *, width:
 
     if camera.intrinsics is None:
         raise InvalidInput(
-            f"The camera {camera.name!r} has no intrinsics; add them with `clinic-app cameras add` "
-            "(--fx --fy --cx --cy, --from-pose2sim or --checkerboard), or fit a focal model from "
-            "samples with `clinic-app focal fit`."
+            "The camera {camera_name!r} has no intrinsics; add them with `clinic-app cameras "
+            "add` (--fx --fy --cx --cy, --from-pose2sim or --checkerboard), or fit a focal "
+            "model from samples with `clinic-app focal fit`.", camera_name=camera.name
         )
     f_cam = camera_focal_px(camera.intrinsics, width or camera.width, height or camera.height)
     name = backend if isinstance(backend, str) else backend.name
@@ -97,9 +98,11 @@ def _number(value: Any, what: str, where: str) -> float:
     try:
         x = float(str(value).strip().replace(",", ".")) if isinstance(value, str) else float(value)
     except (TypeError, ValueError):
-        raise InvalidInput(f"{where}: the {what} {value!r} is not a number.") from None
+        raise InvalidInput("{where}: the {what} {value!r} is not a number.",
+                           where=where, what=what, value=value) from None
     if not math.isfinite(x):
-        raise InvalidInput(f"{where}: the {what} must be a finite number, not {value!r}.")
+        raise InvalidInput("{where}: the {what} must be a finite number, not {value!r}.",
+                           where=where, what=what, value=value)
     return x
 
 
@@ -110,7 +113,7 @@ def sample_from_mapping(values: Mapping[str, Any], *, label: str = "", mu: float
     where = label or "A sample"
     for col in ("height_m", "depth_m"):
         if values.get(col) in (None, ""):
-            raise InvalidInput(f"{where} has no {col}.")
+            raise InvalidInput("{where} has no {col}.", where=where, col=col)
     h = check_height(_number(values["height_m"], "height", where))
     z = check_depth(_number(values["depth_m"], "depth", where))
     if values.get("focal_px") not in (None, ""):
@@ -122,14 +125,17 @@ def sample_from_mapping(values: Mapping[str, Any], *, label: str = "", mu: float
         s = _number(values["s"], "scale s", where)
         alpha = _number(values["box_size_px"], "box size", where)
         if not (s > 0 and alpha > 0):
-            raise InvalidInput(f"{where}: the scale s and the box size must be positive.")
+            raise InvalidInput("{where}: the scale s and the box size must be positive.",
+                               where=where)
         f = float(focal_from_known_depth(z, s, alpha, mu))
     else:
         raise InvalidInput(
-            f"{where} needs a focal_px, or both s and box_size_px, besides height_m and depth_m."
+            "{where} needs a focal_px, or both s and box_size_px, besides height_m and depth_m.",
+            where=where
         )
     if not f > 0:
-        raise InvalidInput(f"{where}: the focal length must be a positive number of pixels, not {f:g}.")
+        raise InvalidInput("{where}: the focal length must be a positive number of pixels, not "
+                           "{f:g}.", where=where, f=f)
     return FocalSample(label, h, z, f, s, alpha)
 
 
@@ -139,25 +145,27 @@ def read_samples_csv(path: str | os.PathLike[str]) -> list[FocalSample]:
     try:
         text = p.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
-        raise InvalidInput(f"The sample file {p} does not exist.") from None
+        raise InvalidInput("The sample file {p} does not exist.", p=p) from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise InvalidInput(f"The sample file {p} cannot be read as text: {exc}.") from exc
+        raise InvalidInput("The sample file {p} cannot be read as text: {exc}.", p=p, exc=exc) from exc
     reader = csv.DictReader(text.splitlines())
     header = [c.strip() for c in (reader.fieldnames or [])]
     if not ({"height_m", "depth_m"} <= set(header)
             and ("focal_px" in header or {"s", "box_size_px"} <= set(header))):
         raise InvalidInput(
-            f"{p.name} needs a header row with the columns {', '.join(CSV_FOCAL_COLUMNS)} "
-            f"(or {', '.join(CSV_SCALE_COLUMNS)}); it has {', '.join(header) or 'none'}."
+            "{p_name} needs a header row with the columns {csv_focal_columns} (or "
+            "{csv_scale_columns}); it has {value}.",
+            p_name=p.name, csv_focal_columns=', '.join(CSV_FOCAL_COLUMNS), csv_scale_columns=', '.join(CSV_SCALE_COLUMNS), value=', '.join(header) or 'none'
         )
     samples = []
     for line, row in enumerate(reader, start=2):
         clean = {str(k).strip(): v for k, v in row.items() if k is not None}
         if not any(str(v or "").strip() for v in clean.values()):
             continue
-        samples.append(sample_from_mapping(clean, label=f"{p.name} line {line}"))
+        samples.append(sample_from_mapping(clean, label=Sentence("{file} line {line}",
+                                                                  file=p.name, line=line)))
     if not samples:
-        raise InvalidInput(f"{p.name} holds no samples below its header.")
+        raise InvalidInput("{p_name} holds no samples below its header.", p_name=p.name)
     return samples
 
 
@@ -179,12 +187,14 @@ def fit_focal_model_from_samples(
     from clinic_app.services.calibration import fit_samples, save_fit
 
     if loss not in ("weighted", "plain"):
-        raise InvalidInput(f"Unknown loss {loss!r}; use 'weighted' (the paper's) or 'plain'.")
+        raise InvalidInput("Unknown loss {loss!r}; use 'weighted' (the paper's) or 'plain'.",
+                           loss=loss)
     if not str(name or "").strip():
         raise InvalidInput("Give the focal model a name, e.g. the camera and the date.")
     cam = records.get_camera(db, camera) if camera is not None else None
     clean: list[FocalSample] = [
-        s if isinstance(s, FocalSample) else sample_from_mapping(s, label=f"Sample {i + 1}")
+        s if isinstance(s, FocalSample) else sample_from_mapping(s, label=Sentence("Sample {number}",
+                                                                              number=i + 1))
         for i, s in enumerate(samples)
     ]
     for s in clean:
@@ -193,7 +203,7 @@ def fit_focal_model_from_samples(
     try:
         fit = fit_samples(clean, loss=loss)
     except FittingError as exc:
-        raise InvalidInput(exc.user_message, details=exc.details) from exc
+        raise InvalidInput(exc.template, details=exc.details, **exc.fields) from exc
     model = save_fit(db, fit, name, camera_id=cam.id if cam else None, activate=activate)
     return model, fit
 
@@ -207,9 +217,11 @@ def _model_id(model_id: int | str) -> int:
     try:
         value = int(str(model_id).strip())
     except ValueError:
-        raise InvalidInput(f"A focal model id is a number (see `clinic-app focal list`), not {model_id!r}.") from None
+        raise InvalidInput("A focal model id is a number (see `clinic-app focal list`), not "
+                           "{model_id!r}.", model_id=model_id) from None
     if not 1 <= value <= MAX_ID:
-        raise NotFound(f"There is no focal model {value}; see `clinic-app focal list`.")
+        raise NotFound("There is no focal model {value}; see `clinic-app focal list`.",
+                       value=value)
     return value
 
 
@@ -218,7 +230,7 @@ def get_focal_model(db: Database, model_id: int | str) -> FocalModel:
     with db.session(write=False) as s:
         model = rec.focal_model_by_id(s, mid)
     if model is None:
-        raise NotFound(f"There is no focal model {mid}; see `clinic-app focal list`.")
+        raise NotFound("There is no focal model {mid}; see `clinic-app focal list`.", mid=mid)
     return model
 
 
@@ -228,7 +240,7 @@ def activate_focal_model(db: Database, model_id: int | str) -> FocalModel:
     with db.session() as s:
         model = rec.activate_focal_model(s, mid)
         if model is None:
-            raise NotFound(f"There is no focal model {mid}; see `clinic-app focal list`.")
+            raise NotFound("There is no focal model {mid}; see `clinic-app focal list`.", mid=mid)
         return model
 
 

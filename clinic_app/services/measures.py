@@ -181,7 +181,8 @@ def _measure_recordings(db: Database, child: Patient, sessions: Iterable[Therapy
         if task is not None:
             task.check_cancelled()
             task.progress(0.9 * k / max(1, len(sessions)),
-                          f"Measures of the session of {session.session_date.isoformat()}")
+                          "Measures of the session of {date}",
+                          date=session.session_date.isoformat())
         height = records.height_on_date(db, child.id, session.session_date) if child.id else None
         for recording in records.list_recordings(db, session.id, include_archived=True):
             if recording.id is None:
@@ -230,13 +231,14 @@ def child_measures(db: Database, child_code: str, date_from: dt.date | None = No
 
     if date_from and date_to and date_from > date_to:
         raise InvalidInput(
-            f"The start date {date_from.isoformat()} is after the end date "
-            f"{date_to.isoformat()}; swap them."
+            "The start date {date_from} is after the end date {date_to}; swap them.",
+            date_from=date_from.isoformat(), date_to=date_to.isoformat()
         )
     child = records.get_patient(db, child_code)
     if child.role.value != "child":
-        raise InvalidInput(f"{child.code} is a {child.role.value}: measures and reports follow a "
-                           "child; give the code of a child of the sessions.")
+        raise InvalidInput("{child_code} is a {role_value}: measures and reports follow a "
+                           "child; give the code of a child of the sessions.",
+                           child_code=child.code, role_value=child.role.value)
     refuse_archived(child, include_archived, "measures and reports")
     sessions = [s for s in records.list_sessions(db, child.code, include_archived=True)
                 if (date_from is None or s.session_date >= date_from)

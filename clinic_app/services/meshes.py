@@ -46,8 +46,9 @@ def frame_meshes(video: str | Path, frame_index: int, out: str | Path, *,
     ok, frame = cap.read()
     cap.release()
     if not ok:
-        raise RecordingError(f"Frame {frame_index} of {video} cannot be read; choose a frame "
-                             "the recording has.")
+        raise RecordingError("Frame {frame_index} of {video} cannot be read; choose a frame "
+                             "the recording has.",
+                             frame_index=frame_index, video=video)
     est: Any = get_backend("crmh").create(model_dir, model_files=model_files,
                                           **(estimator_options or {}))
     try:
@@ -93,17 +94,18 @@ class RunBodies:
         repo = SkeletonRepository(db)
         self.stored = repo.bodies(run_id)
         if not self.stored:
-            raise InvalidInput(f"Run {run_id} ({run.backend}) holds no body meshes: only runs "
-                               "of the crmh backend processed by this version store them; "
-                               "process the recording with --backend crmh.")
+            raise InvalidInput("Run {run_id} ({backend}) holds no body meshes: only runs of "
+                               "the crmh backend processed by this version store them; process "
+                               "the recording with --backend crmh.",
+                               run_id=run_id, backend=run.backend)
         self.roles = {t.track_id: str(t.role) for t in repo.tracks(run_id)}
         folder = Path(model_dir) if model_dir else models_dir()
         chosen = crmh_files.parse_chosen(model_files)
         states = [s for s in crmh_files.check_files(folder, need_checkpoint=False, chosen=chosen)
                   if not s.usable]
         if states:
-            raise ModelFilesMissing(f"The meshes need the SMPL model: "
-                                    f"{crmh_files.describe(states)}.")
+            raise ModelFilesMissing("The meshes need the SMPL model: {crmh_files}.",
+                                    crmh_files=crmh_files.describe(states))
         self._model = crmh_files.load_body_model(folder, chosen)
         self._body: Any = None
         self.faces = np.asarray(self._model.faces, dtype=np.int32)
@@ -163,14 +165,16 @@ def export_run_meshes(db: Database, run_id: int, folder: str | Path, *, suffix: 
     run = RunBodies(db, run_id, model_dir=model_dir, model_files=model_files)
     target = Path(folder)
     if target.exists() and not target.is_dir():
-        raise InvalidInput(f"{target} is a file; the meshes of a run go into a folder.")
+        raise InvalidInput("{target} is a file; the meshes of a run go into a folder.",
+                           target=target)
     wanted = run.frames if frames is None else sorted({int(f) for f in frames})
     if not overwrite and target.is_dir():
         taken = sorted(p.name for p in target.glob(f"frame*_track*{suffix}")
                        if _frame_of(p.name) in set(wanted))
         if taken:
-            raise InvalidInput(f"{target} already holds {len(taken)} mesh files of these frames "
-                               f"(first: {taken[0]}); add --overwrite or choose another folder.")
+            raise InvalidInput("{target} already holds {taken} mesh files of these frames "
+                               "(first: {taken2}); add --overwrite or choose another folder.",
+                               target=target, taken=len(taken), taken2=taken[0])
     target.mkdir(parents=True, exist_ok=True)
     written = []
     total = max(1, sum(int(np.isin(f, wanted).sum()) for f, _ in run.stored.values()))
@@ -180,7 +184,7 @@ def export_run_meshes(db: Database, run_id: int, folder: str | Path, *, suffix: 
         written.append(write_meshes(target / mesh_name(body, suffix), [body.vertices],
                                     run.faces))
         if task is not None and len(written) % 10 == 0:
-            task.progress(len(written) / total, f"{len(written)} meshes written")
+            task.progress(len(written) / total, "{count} meshes written", count=len(written))
     return written
 
 
@@ -201,6 +205,7 @@ def frame_bodies(db: Database, run_id: int, frame: int, *,
     found = list(run.bodies([frame]))
     if not found:
         frames = run.frames
-        raise InvalidInput(f"Frame {frame} of run {run_id} has no body; frames {frames[0]} to "
-                           f"{frames[-1]} have ({len(frames)} of them).")
+        raise InvalidInput("Frame {frame} of run {run_id} has no body; frames {frames} to "
+                           "{frames2} have ({frames3} of them).",
+                           frame=frame, run_id=run_id, frames=frames[0], frames2=frames[-1], frames3=len(frames))
     return found, run.faces

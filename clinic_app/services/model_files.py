@@ -40,7 +40,8 @@ def file_states(settings: AppSettings, backend: BackendDescriptor, *,
 
     module = files_module(backend)
     if module is None:
-        raise InvalidInput(f"The {backend.name} backend takes no model files chosen one by one.")
+        raise InvalidInput("The {backend_name} backend takes no model files chosen one by one.",
+                           backend_name=backend.name)
     return list(module.check_files(folder or model_folder(settings),
                                    chosen=settings.model_files))
 
@@ -51,7 +52,8 @@ def file_state(settings: AppSettings, backend: BackendDescriptor, name: str) -> 
 
     module = files_module(backend)
     if module is None or name not in module.FILE_NAMES:
-        raise InvalidInput(f"The {backend.name} backend has no model file {name!r}.")
+        raise InvalidInput("The {backend_name} backend has no model file {name!r}.",
+                           backend_name=backend.name, name=name)
     return module.check_file(model_folder(settings), name, settings.model_files)
 
 
@@ -64,15 +66,16 @@ def choose_file(settings: AppSettings, backend: BackendDescriptor, name: str,
     module = files_module(backend)
     if module is None or name not in module.FILE_NAMES:
         known = ", ".join(choosable_files(backend)) or "none"
-        raise InvalidInput(f"The {backend.name} backend has no model file {name!r}; the files "
-                           f"it can be given are: {known}.")
+        raise InvalidInput("The {backend_name} backend has no model file {name!r}; the files "
+                           "it can be given are: {known}.",
+                           backend_name=backend.name, name=name, known=known)
     trial = dict(settings.model_files) | {name: ChosenModelFile(str(location))}
     from clinic_app.services.clinic import model_folder
 
     state = module.check_file(model_folder(settings), name, trial)
     if not state.usable:
-        raise InvalidInput(f"{location} cannot be used as {name}: "
-                           f"{module.describe([state])}.")
+        raise InvalidInput("{location} cannot be used as {name}: {module}.",
+                           location=location, name=name, module=module.describe([state]))
     trial[name] = ChosenModelFile(str(location), file_sha256(location))
     return settings.replace(model_files=trial)
 

@@ -165,8 +165,9 @@ class Pipeline:
 
     def restore(self, state: dict[str, Any]) -> None:
         if int(state.get("version", -1)) != 2 or int(state["next_frame"]) != self.run.frames_done:
-            raise InvalidInput(f"Run {self.run.id}'s saved state does not match its stored frames; "
-                               "start a new run of this recording.")
+            raise InvalidInput("Run {run_id}'s saved state does not match its stored frames; "
+                               "start a new run of this recording.",
+                               run_id=self.run.id)
         self.estimator.set_state(state["estimator"])
         self.tracker.set_state(state["tracker"])
         self.roles.set_state(state["roles"])
@@ -274,7 +275,7 @@ class Pipeline:
                 self.pending = None
             if self.task is not None and processed % 5 == 0:
                 self.task.progress(min(1.0, (index + 1) / self.total),
-                                   f"Frame {index + 1} of {self.total}")
+                                   "Frame {frame} of {total}", frame=index + 1, total=self.total)
         return processed
 
     def _observe_statures(self, index: int, people: list[PersonFrame]) -> None:
@@ -375,4 +376,5 @@ class Pipeline:
             # The fraction is of frames estimated (never going back); the message says what is
             # saved, which trails by the look-ahead.
             done = self.buffer[-1][0] + 1 if self.buffer else stop
-            self.task.progress(min(1.0, done / self.total), f"Saved frames up to {stop}")
+            self.task.progress(min(1.0, done / self.total), "Saved frames up to {stop}",
+                               stop=stop)

@@ -52,17 +52,35 @@ def _lower_priority(nice: int) -> None:
         pass
 
 
-def _error_payload(exc: BaseException) -> tuple[str, str, str, str]:
+ErrorPayload = tuple[str, str, str, dict[str, object], str]
+
+
+def _error_payload(exc: BaseException) -> ErrorPayload:
+    """(module, class, template, fields, details): the sentence travels as its template and
+    fields, so that the window can still translate it."""
     details = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
     if isinstance(exc, ClinicError):
-        return (type(exc).__module__, type(exc).__name__, exc.user_message, exc.details or details)
+        return (type(exc).__module__, type(exc).__name__, exc.template, _picklable(exc.fields),
+                exc.details or details)
     return ("", type(exc).__name__,
-            "Processing stopped on an unexpected error; what was saved is kept.", details)
+            "Processing stopped on an unexpected error; what was saved is kept.", {}, details)
 
 
-def _rebuild(payload: tuple[str, str, str, str]) -> ClinicError:
+def _picklable(fields: dict[str, object]) -> dict[str, object]:
+    """`fields` as they are where they cross the pipe, else as text (the sentence reads the
+    same; a format like {x:.2f} needs the number, which numbers keep)."""
+    import pickle
+
+    try:
+        pickle.dumps(fields)
+        return dict(fields)
+    except Exception:  # noqa: BLE001 - any value that cannot cross the pipe is sent as text
+        return {k: v if isinstance(v, (int, float)) else str(v) for k, v in fields.items()}
+
+
+def _rebuild(payload: ErrorPayload) -> ClinicError:
     """The child's error as the same ClinicError class where it can be found, else ClinicError."""
-    module, name, message, details = payload
+    module, name, template, fields, details = payload
     cls: type[ClinicError] = ClinicError
     if module:
         try:
@@ -74,9 +92,9 @@ def _rebuild(payload: tuple[str, str, str, str]) -> ClinicError:
         except ImportError:
             pass
     try:
-        return cls(message, details=details)
+        return cls(template, details=details, **fields)
     except TypeError:  # a subclass with another constructor
-        return ClinicError(message, details=details)
+        return ClinicError(template, details=details, **fields)
 
 
 def _child_main(spec: ClinicSpec, recording_id: int, options: ProcessingOptions, conn: Any,
@@ -125,7 +143,7 @@ def process_in_child(spec: ClinicSpec, recording_id: int, options: ProcessingOpt
                     kind, payload = receive.recv()
                 except EOFError:
                     child.join(5)
-                    raise ClinicError(CRASHED.format(code=child.exitcode)) from None
+                    raise ClinicError(CRASHED, code=child.exitcode) from None
                 if kind == "progress":
                     task.progress(*payload)
                 elif kind == "done":
@@ -135,7 +153,7 @@ def process_in_child(spec: ClinicSpec, recording_id: int, options: ProcessingOpt
                 elif kind == "error":
                     raise _rebuild(payload)
             elif not child.is_alive() and not receive.poll(0):
-                raise ClinicError(CRASHED.format(code=child.exitcode))
+                raise ClinicError(CRASHED, code=child.exitcode)
     finally:
         child.join(10)
         if child.is_alive():

@@ -130,8 +130,8 @@ class ProcessingOptions:
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(changes) - known)
         if unknown:
-            raise InvalidInput(f"Processing has no option {unknown[0]!r}; known: "
-                               f"{', '.join(sorted(known))}.")
+            raise InvalidInput("Processing has no option {unknown!r}; known: {known}.",
+                               unknown=unknown[0], known=', '.join(sorted(known)))
         base: dict[str, Any] = {
             "backend": st.backend,
             "placement": st.default_placement,
@@ -284,7 +284,8 @@ def process_recording(
         raise InvalidInput("The number of frames to process must be at least 1.")
     if opts.analysis_fps is not None and not 0 < opts.analysis_fps <= 1000:
         raise InvalidInput("The analysis rate must be more than 0 and at most 1000 frames per "
-                           f"second, not {opts.analysis_fps:g}.")
+                           "second, not {analysis_fps:g}.",
+                           analysis_fps=opts.analysis_fps)
     if opts.max_long_side is not None and not 160 <= opts.max_long_side <= 16384:
         raise InvalidInput("The processing size (long side) must be 160 to 16384 pixels, or 0 "
                            "for full resolution.")
@@ -334,8 +335,9 @@ def _process_locked(db: Database, recording_id: int, opts: ProcessingOptions,
             if run.frames_done > 0:
                 state = runs.get_resume_state(run_id)
                 if state is None:
-                    raise InvalidInput(f"Run {run.id} has frames but no saved state; "
-                                       "start a new run of this recording.")
+                    raise InvalidInput("Run {run_id} has frames but no saved state; start a "
+                                       "new run of this recording.",
+                                       run_id=run.id)
                 pipeline.restore(state)
             with FrameSource(recording.file_path, start_frame=run.frames_done,
                              max_long_side=opts.max_long_side, decode=opts.decode,
@@ -355,7 +357,7 @@ def _process_locked(db: Database, recording_id: int, opts: ProcessingOptions,
         fps = processed / elapsed if elapsed > 0 and processed else None
         run = runs.set_status(run_id, RunStatus.DONE, fps_measured=fps)
         if task is not None:
-            task.progress(1.0, f"Done: {run.frames_done} frames")
+            task.progress(1.0, "Done: {frames} frames", frames=run.frames_done)
         return _fitted(db, run, task, timings) if fit_after else run
     finally:
         estimator.close()
@@ -407,8 +409,8 @@ def _check_same_file(recording: Any, source: Any) -> None:
         sha256_of(recording.file_path) != recording.sha256
     ):
         raise RecordingError(
-            f"{source.path.name} has changed since it was imported; import the file again "
-            "as a new recording."
+            "{path_name} has changed since it was imported; import the file again as a new "
+            "recording.", path_name=source.path.name
         )
 
 
@@ -437,14 +439,16 @@ def process_session(
     out: list[ProcessingRun] = []
     recs = records.list_recordings(db, session_id, include_archived=True)
     if not recs:
-        raise InvalidInput(f"Session {session_id} has no recordings; import one first.")
+        raise InvalidInput("Session {session_id} has no recordings; import one first.",
+                           session_id=session_id)
     for k, rec in enumerate(recs):
         rec_id = stored_id(rec.id)
         sub = None
         if task is not None:
 
             def forward(f: float, m: str, k: int = k, parent: TaskContext = task) -> None:
-                parent.progress((k + f) / len(recs), f"Recording {k + 1} of {len(recs)}: {m}")
+                parent.progress((k + f) / len(recs), "Recording {number} of {count}: {message}",
+                                number=k + 1, count=len(recs), message=m)
 
             sub = TaskContext(on_progress=forward,
                               _cancel=task._cancel)  # one cancel flag for the whole session

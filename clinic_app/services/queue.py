@@ -90,7 +90,8 @@ def process_all(db_url: str, recording_ids: list[int], options: ProcessingOption
     """Process `recording_ids` with `workers` processes; one outcome per recording, in the
     order they finished. A failed recording does not stop the others."""
     if not 1 <= workers <= MAX_WORKERS:
-        raise InvalidInput(f"The number of workers must be 1 to {MAX_WORKERS}, not {workers}.")
+        raise InvalidInput("The number of workers must be 1 to {max_workers}, not {workers}.",
+                           max_workers=MAX_WORKERS, workers=workers)
     estimator: dict[str, Any] = dict(options.estimator)
     estimator.setdefault("num_threads", threads_per_worker(workers))
     opts = dataclasses.replace(options, estimator=estimator)

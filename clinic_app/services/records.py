@@ -94,8 +94,8 @@ def register_patient(
         twin = records.code_twin(s, clean_code)
         if twin is not None:
             raise DuplicateError(
-                f"A patient with code {twin!r} already exists; choose another code "
-                "or use the existing record."
+                "A patient with code {twin!r} already exists; choose another code or use the "
+                "existing record.", twin=twin
             )
         patient = records.insert_patient(s, **values)
         audit.record(s, entity="patient", entity_id=patient.id, action="create",
@@ -108,7 +108,8 @@ def update_patient(db: Database, code: str, /, **changes: Any) -> Patient:
     unknown = sorted(set(changes) - set(EDITABLE))
     if unknown:
         raise InvalidInput(
-            f"Cannot change {', '.join(unknown)} of a patient; changeable: {', '.join(EDITABLE)}."
+            "Cannot change {unknown} of a patient; changeable: {editable}.",
+            unknown=', '.join(unknown), editable=', '.join(EDITABLE)
         )
     clean: dict[str, Any] = {}
     if "role" in changes:
@@ -189,8 +190,9 @@ def add_height(
     with db.session() as s:
         patient = records.get_patient(s, str(code).strip())
         if patient.archived:
-            raise InvalidInput(f"{patient.code} is archived; restore them first (clinic-app "
-                               f"patients archive {patient.code} --restore) to add a height.")
+            raise InvalidInput("{patient_code} is archived; restore them first (clinic-app "
+                               "patients archive {patient_code} --restore) to add a height.",
+                               patient_code=patient.code)
         _not_before_birth(patient, day, "measurement date")
         rec = records.insert_height(s, patient.id, day, h, src.value)  # type: ignore[arg-type]
         audit.record(s, entity="height", entity_id=rec.id, action="create",
@@ -247,7 +249,7 @@ def height_on_date(db: Database, patient_id: int, day: dt.date) -> HeightRecord 
     domain.patients.height_on); None when the patient has no height on record."""
     with db.session(write=False) as s:
         if records.patient_by_id(s, patient_id) is None:
-            raise NotFound(f"There is no patient {patient_id}.")
+            raise NotFound("There is no patient {patient_id}.", patient_id=patient_id)
         return height_on(records.heights_of(s, patient_id), day)
 
 
@@ -255,8 +257,9 @@ def _not_before_birth(patient: Patient, day: dt.date, what: str) -> None:
     born = v.first_day(patient.birth_year_month)
     if born is not None and day < born:
         raise InvalidInput(
-            f"The {what} {day.isoformat()} is before {patient.code} was born "
-            f"({patient.birth_year_month}); check the date."
+            "The {what} {day} is before {patient_code} was born ({birth_year_month}); check "
+            "the date.",
+            what=what, day=day.isoformat(), patient_code=patient.code, birth_year_month=patient.birth_year_month
         )
 
 
@@ -278,16 +281,19 @@ def create_session(
     with db.session() as s:
         child = records.get_patient(s, str(child_code).strip())
         if child.role is not Role.CHILD:
-            raise InvalidInput(f"{child.code} is registered as a {child.role.value}, not a child.")
+            raise InvalidInput("{child_code} is registered as a {role_value}, not a child.",
+                               child_code=child.code, role_value=child.role.value)
         if child.archived:
-            raise InvalidInput(f"{child.code} is archived; restore the record before adding sessions.")
+            raise InvalidInput("{child_code} is archived; restore the record before adding "
+                               "sessions.", child_code=child.code)
         _not_before_birth(child, day, "session date")
         therapist_id = None
         if therapist_code:
             therapist = records.get_patient(s, str(therapist_code).strip())
             if therapist.role is not Role.THERAPIST:
                 raise InvalidInput(
-                    f"{therapist.code} is registered as a {therapist.role.value}, not a therapist."
+                    "{therapist_code} is registered as a {role_value}, not a therapist.",
+                    therapist_code=therapist.code, role_value=therapist.role.value
                 )
             therapist_id = therapist.id
         session = records.insert_session(

@@ -67,8 +67,9 @@ def _named_points(name: str, markers: tuple[str, ...], points: np.ndarray
         if all(j in markers for j in conv.joints):
             return points[:, [markers.index(j) for j in conv.joints]], conv_name
     raise InvalidInput(
-        f"{name}'s markers are not a joint set this application knows (such as OpenPose "
-        f"BODY_25B as Pose2Sim writes it); its first markers are: {', '.join(markers[:6])}."
+        "{name}'s markers are not a joint set this application knows (such as OpenPose "
+        "BODY_25B as Pose2Sim writes it); its first markers are: {markers}.",
+        name=name, markers=', '.join(markers[:6])
     )
 
 
@@ -81,9 +82,10 @@ def _motive(path: Path) -> tuple[np.ndarray, np.ndarray, float]:
     missing = [b for b in MOTIVE_BONES if b not in bones]
     if missing:
         raise InvalidInput(
-            f"{path.name} holds no Motive skeleton (no bone {missing[0]!r}; it has "
-            f"{len(take.tracks)} rigid bodies or markers): export the take with its skeleton's "
-            "bones to use it as a reference.")
+            "{path_name} holds no Motive skeleton (no bone {missing!r}; it has {tracks} rigid "
+            "bodies or markers): export the take with its skeleton's bones to use it as a "
+            "reference.",
+            path_name=path.name, missing=missing[0], tracks=len(take.tracks))
     by_joint = {joint: bones[b].position_m for b, joint in MOTIVE_BONES.items()}
     pts = np.stack([by_joint[j] for j in COMMON_JOINTS], 1)
     return pts, take.time_s - take.time_s[0], take.frame_rate
@@ -103,9 +105,9 @@ def _bvh(path: Path) -> tuple[np.ndarray, str, float]:
             order = [motion.joint_names.index(j) for j in joints]
             return pts[:, order], conv_name, motion.fps
     raise InvalidInput(
-        f"{path.name}'s skeleton is neither the CMU one (31 joints, Hips, LeftUpLeg...) nor "
-        f"this application's BVH export ({', '.join(COMMON_JOINTS[:3])}...): its joints are "
-        f"{', '.join(motion.joint_names[:5])}...")
+        "{path_name}'s skeleton is neither the CMU one (31 joints, Hips, LeftUpLeg...) nor "
+        "this application's BVH export ({common_joints}...): its joints are {joint_names}...",
+        path_name=path.name, common_joints=', '.join(COMMON_JOINTS[:3]), joint_names=', '.join(motion.joint_names[:5]))
 
 
 def read_reference_file(path: Path, trc_axes: str = "pose2sim") -> Reference:
@@ -113,7 +115,7 @@ def read_reference_file(path: Path, trc_axes: str = "pose2sim") -> Reference:
     path = Path(path)
     suffix = path.suffix.lower()
     if not path.is_file():
-        raise InvalidInput(f"The reference file {path} does not exist (or is a folder).")
+        raise InvalidInput("The reference file {path} does not exist (or is a folder).", path=path)
     rate = float("nan")
     if suffix == ".trc":
         from clinic_app.io.trc import read_trc
@@ -150,15 +152,17 @@ def read_reference_file(path: Path, trc_axes: str = "pose2sim") -> Reference:
         times, fmt = np.arange(len(pts)) / rate, "bvh"
     else:
         raise InvalidInput(
-            f"{path.name}: a reference must be a TRC file (.trc), C3D (.c3d), Kinect v2 or "
-            "OptiTrack Motive CSV (.csv), Azure Kinect Body Tracking JSON (.json) or BVH (.bvh).")
+            "{path_name}: a reference must be a TRC file (.trc), C3D (.c3d), Kinect v2 or "
+            "OptiTrack Motive CSV (.csv), Azure Kinect Body Tracking JSON (.json) or BVH "
+            "(.bvh).", path_name=path.name)
     pts = np.asarray(pts, dtype=np.float64)
     if pts.ndim != 3 or pts.shape[0] < 2 or not np.isfinite(pts).any():
-        raise InvalidInput(f"{path.name} holds no usable frames (fewer than two, or no joint "
-                           "ever seen).")
+        raise InvalidInput("{path_name} holds no usable frames (fewer than two, or no joint "
+                           "ever seen).", path_name=path.name)
     if pts.shape[0] * pts.shape[1] > MAX_VALUES:
-        raise InvalidInput(f"{path.name} is longer than a reference this application keeps "
-                           f"({pts.shape[0]} frames); cut it to the recording's length.")
+        raise InvalidInput("{path_name} is longer than a reference this application keeps "
+                           "({shape} frames); cut it to the recording's length.",
+                           path_name=path.name, shape=pts.shape[0])
     return Reference(pts, convention, np.asarray(times, dtype=np.float64), False, path.name,
                      fmt, float(rate) if rate == rate else float(len(pts) / max(times[-1], 1e-9)))
 
@@ -176,7 +180,8 @@ def load_reference(path: Path, *, calibration: Path | None = None, camera: str |
     cams = read_pose2sim_calibration(calibration)
     if camera not in cams:
         raise InvalidInput(
-            f"{Path(calibration).name} has no camera {camera!r}; it has {', '.join(cams)}."
+            "{calibration_name} has no camera {camera!r}; it has {cams}.",
+            calibration_name=Path(calibration).name, camera=camera, cams=', '.join(cams)
         )
     return dataclasses.replace(ref, joints_m=cams[camera].world_to_camera(ref.joints_m),
                                in_camera_frame=True)
@@ -198,8 +203,9 @@ def import_reference(db: Database, recording_id: int, path: Path, *,
     cam = camera if calibration is not None else None
     for other in repo.list(int(recording_id)):
         if other.source_sha256 == digest and other.camera_name == cam:
-            raise DuplicateError(f"{ref.source} is already stored for recording "
-                                 f"{recording_id} as reference {other.id}.")
+            raise DuplicateError("{source} is already stored for recording {recording_id} as "
+                                 "reference {other_id}.",
+                                 source=ref.source, recording_id=recording_id, other_id=other.id)
     info = ReferenceSeries(
         id=None, recording_id=int(recording.id or recording_id), source_name=ref.source,
         source_sha256=digest, format=ref.format, convention=ref.convention,
@@ -234,17 +240,20 @@ def stored_reference(db: Database, recording_id: int, reference_id: int | None =
         stored = list_references(db, recording_id)
         if not stored:
             raise InvalidInput(
-                f"Recording {recording_id} has no stored reference: give one with --reference "
-                "FILE, or store one with `clinic-app references import`.")
+                "Recording {recording_id} has no stored reference: give one with --reference "
+                "FILE, or store one with `clinic-app references import`.",
+                recording_id=recording_id)
         if len(stored) > 1:
             raise InvalidInput(
-                f"Recording {recording_id} has {len(stored)} stored references "
-                f"({', '.join(str(r.id) for r in stored)}); choose one with --reference-id.")
+                "Recording {recording_id} has {stored} stored references ({stored2}); choose "
+                "one with --reference-id.",
+                recording_id=recording_id, stored=len(stored), stored2=', '.join(str(r.id) for r in stored))
         reference_id = stored[0].id
     info, times, joints = repo.load(int(reference_id or 0))
     if info.recording_id != int(recording_id):
-        raise InvalidInput(f"Reference {info.id} belongs to recording {info.recording_id}, not "
-                           f"to recording {recording_id}.")
+        raise InvalidInput("Reference {info_id} belongs to recording {recording_id}, not to "
+                           "recording {recording_id2}.",
+                           info_id=info.id, recording_id=info.recording_id, recording_id2=recording_id)
     return Reference(joints, info.convention, times, info.in_camera_frame,
                      f"{info.source_name} (stored reference {info.id})", info.format,
                      info.rate_hz)

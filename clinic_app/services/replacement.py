@@ -136,8 +136,9 @@ def _finished(db: Database, run_id: int) -> ProcessingRun:
 
     run = RunRepository(db).get_run(run_id)
     if run.status is not RunStatus.DONE:
-        raise InvalidInput(f"Run {run_id} is {run.status.value}; finish it (process the "
-                           "recording again to resume) before correcting its roles.")
+        raise InvalidInput("Run {run_id} is {status_value}; finish it (process the recording "
+                           "again to resume) before correcting its roles.",
+                           run_id=run_id, status_value=run.status.value)
     return run
 
 
@@ -159,7 +160,7 @@ def replace_with_roles(db: Database, run_id: int, *,
     run = _finished(db, run_id)
     tracks = skeletons.tracks(run_id)
     if not tracks:
-        raise InvalidInput(f"Run {run_id} holds no person to place again.")
+        raise InvalidInput("Run {run_id} holds no person to place again.", run_id=run_id)
     recording = records.get_recording(db, run.recording_id)
     params = dict(run.parameters)
     if placement is not None:
@@ -176,7 +177,7 @@ def replace_with_roles(db: Database, run_id: int, *,
     for k, info in enumerate(tracks):
         if task is not None:
             task.check_cancelled()
-            task.progress(k / len(tracks), f"Placing person {info.track_id} again")
+            task.progress(k / len(tracks), "Placing person {track} again", track=info.track_id)
         role = roles[info.track_id][0]
         raw = skeletons.load_series(run_id, info.track_id)
         raw = replace_series(raw, placer, heights.get(role), image_size,
@@ -192,7 +193,7 @@ def replace_with_roles(db: Database, run_id: int, *,
     }
     done = store_derived_run(db, run, tracks, placed, roles, derived, run.placement)
     if task is not None:
-        task.progress(1.0, f"Run {done.id} holds the corrected placement")
+        task.progress(1.0, "Run {run} holds the corrected placement", run=done.id)
     return done
 
 
@@ -248,7 +249,8 @@ def set_roles_and_replace(db: Database, run_id: int, roles: dict[int, str | None
     known = {t.track_id for t in skeletons.tracks(run_id)}
     missing = sorted(set(map(int, roles)) - known)
     if missing:
-        raise InvalidInput(f"Run {run_id} has no person (track) {missing[0]}.")
+        raise InvalidInput("Run {run_id} has no person (track) {missing}.",
+                           run_id=run_id, missing=missing[0])
     for track_id, role in roles.items():
         skeletons.set_manual_role(run_id, int(track_id), role)
     return replace_with_roles(db, run_id, task=task)

@@ -21,6 +21,7 @@ import numpy as np
 
 from clinic_app.domain.errors import ClinicError, InvalidInput, ReportError
 from clinic_app.domain.placement import PlacementSpec
+from clinic_app.domain.sentence import Sentence
 from clinic_app.domain.skeleton import TrackRole
 from clinic_app.domain.task import TaskContext
 from clinic_app.metrics.catalogue import REPORT_KEYS
@@ -193,8 +194,8 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
 
     check_lang(lang)
     if paper not in PAPER_SIZES:
-        raise InvalidInput(f"The paper size must be one of {', '.join(PAPER_SIZES)}, "
-                           f"not {paper!r}.")
+        raise InvalidInput("The paper size must be one of {paper_sizes}, not {paper!r}.",
+                           paper_sizes=', '.join(PAPER_SIZES), paper=paper)
     child = records.get_patient(db, child_code)
     # the report shows the child's own measures and the pair's: the therapist's are not needed
     results = child_measures(db, child.code, date_from, date_to, task=task,
@@ -202,12 +203,14 @@ def build_report_data(db: Database, child_code: str, *, date_from: dt.date | Non
     if not results:
         period = ""
         if date_from or date_to:
-            period = (f" between {date_from.isoformat() if date_from else 'the start'} and "
-                      f"{date_to.isoformat() if date_to else 'today'}")
+            period = Sentence(" between {start} and {end}",
+                              start=date_from.isoformat() if date_from else "the start",
+                              end=date_to.isoformat() if date_to else "today")
         raise ReportError(
-            f"There is nothing to report for {child.code} yet: no session{period} has a "
-            "processed recording. Import a recording and process it first "
-            "(clinic-app recordings import, then clinic-app process)."
+            "There is nothing to report for {child_code} yet: no session{period} has a "
+            "processed recording. Import a recording and process it first (clinic-app "
+            "recordings import, then clinic-app process).",
+            child_code=child.code, period=period
         )
     sessions = tuple(report_session(r) for r in results)
     measured = {r.session.id for r in results}
@@ -277,7 +280,7 @@ def export_report(db: Database, child_code: str, out_path: str | os.PathLike[str
         task.progress(0.9, "Drawing the PDF")
     path = write_report_pdf(data, out_path)
     if task is not None:
-        task.progress(1.0, f"Report written to {path}")
+        task.progress(1.0, "Report written to {path}", path=path)
     return path
 
 

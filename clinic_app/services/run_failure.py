@@ -22,15 +22,18 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 
-def _storage_full_sentence(frames_done: int | None) -> str:
+def _storage_full_error(frames_done: int | None, details: str) -> StorageFull:
     if frames_done is None:
-        kept = "the frames before it are saved"
-    elif frames_done == 0:
-        kept = "no frame had been saved yet"
-    else:
-        kept = f"the {frames_done} frames before it are saved"
-    return ("The disk holding the clinic database is full: processing stopped and "
-            f"{kept}. Free some space and run the same command again to resume.")
+        return StorageFull("The disk holding the clinic database is full: processing stopped "
+                           "and the frames before it are saved. Free some space and run the "
+                           "same command again to resume.", details=details)
+    if frames_done == 0:
+        return StorageFull("The disk holding the clinic database is full: processing stopped "
+                           "and no frame had been saved yet. Free some space and run the same "
+                           "command again to resume.", details=details)
+    return StorageFull("The disk holding the clinic database is full: processing stopped and "
+                       "the {frames} frames before it are saved. Free some space and run the "
+                       "same command again to resume.", frames=frames_done, details=details)
 
 
 def is_storage_full(exc: BaseException) -> bool:
@@ -54,8 +57,7 @@ def end_failed(runs: Any, run_id: int, exc: Exception, lock: RunLock | None) -> 
             frames = runs.get_run(run_id).frames_done
         except Exception:  # noqa: BLE001 - the count only makes the sentence more precise
             frames = None
-        error: ClinicError = StorageFull(_storage_full_sentence(frames),
-                                         details=type(exc).__name__)
+        error: ClinicError = _storage_full_error(frames, type(exc).__name__)
     elif isinstance(exc, ClinicError):
         error = exc
     else:

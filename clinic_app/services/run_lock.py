@@ -65,9 +65,10 @@ def _reserve(fd: int) -> None:
         if exc.errno in (errno.ENOSPC, getattr(errno, "EDQUOT", -1)):
             os.ftruncate(fd, 0)
             raise StorageFull(
-                "The disk holding the clinic database is full (less than "
-                f"{RESERVE_BYTES // 1024} KiB free), so processing would stop at once; nothing "
-                "was started. Free some space and run the same command again.") from exc
+                "The disk holding the clinic database is full (less than {reserve_bytes} KiB "
+                "free), so processing would stop at once; nothing was started. Free some space "
+                "and run the same command again.",
+                reserve_bytes=RESERVE_BYTES // 1024) from exc
         raise
 
 
@@ -103,8 +104,9 @@ def processing_lock(db: Database, recording_id: int) -> Iterator[RunLock]:
             holder = (os.pread(fd, 200, 0).decode("utf-8", "replace").replace("\0", "").strip()
                       or "another process")
             raise InvalidInput(
-                f"Recording {recording_id} is already being processed ({holder}); wait for it "
-                "to finish or stop it, then run again (it resumes where it stopped).") from None
+                "Recording {recording_id} is already being processed ({holder}); wait for it "
+                "to finish or stop it, then run again (it resumes where it stopped).",
+                recording_id=recording_id, holder=holder) from None
         os.ftruncate(fd, 0)
         started = dt.datetime.now().strftime("%H:%M:%S")
         os.pwrite(fd, f"process {os.getpid()}, started at {started}".encode(), 0)

@@ -55,8 +55,8 @@ class SuitColour:
         for name, triple in (("lower", self.hsv_low), ("upper", self.hsv_high)):
             if len(triple) != 3 or any(not 0 <= v <= m for v, m in zip(triple, limits, strict=True)):
                 raise InvalidInput(
-                    f"The suit colour's {name} bound {tuple(triple)} is outside hue 0-180, "
-                    "saturation 0-255, value 0-255."
+                    "The suit colour's {name} bound {triple} is outside hue 0-180, saturation "
+                    "0-255, value 0-255.", name=name, triple=tuple(triple)
                 )
         if any(lo > hi for lo, hi in zip(self.hsv_low, self.hsv_high, strict=True)):
             raise InvalidInput("The suit colour's lower bound must not exceed its upper bound.")
@@ -91,14 +91,17 @@ class AppSettings:
             raise InvalidInput("The settings name no pose backend; choose one in Settings "
                                "(the bundled one is 'blazepose').")
         if self.processing_runner not in ("process", "thread"):
-            raise InvalidInput("Processing runs in a 'process' or a 'thread'; the settings file "
-                               f"says {self.processing_runner!r}.")
+            raise InvalidInput("Processing runs in a 'process' or a 'thread'; the settings "
+                               "file says {processing_runner!r}.",
+                               processing_runner=self.processing_runner)
         if self.language not in GUI_LANGUAGES:
-            raise InvalidInput(f"The window's language must be one of {', '.join(GUI_LANGUAGES)}; "
-                               f"the settings file says {self.language!r}.")
+            raise InvalidInput("The window's language must be one of {gui_languages}; the "
+                               "settings file says {language!r}.",
+                               gui_languages=', '.join(GUI_LANGUAGES), language=self.language)
         if not 1 <= self.max_people <= MAX_PEOPLE_LIMIT:
-            raise InvalidInput(f"The people limit must be 1 to {MAX_PEOPLE_LIMIT}, not "
-                               f"{self.max_people}.")
+            raise InvalidInput("The people limit must be 1 to {max_people_limit}, not "
+                               "{max_people}.",
+                               max_people_limit=MAX_PEOPLE_LIMIT, max_people=self.max_people)
         if self.max_long_side_px < 0 or 0 < self.max_long_side_px < 160:
             raise InvalidInput(
                 "The processing size must be 0 (full resolution) or at least 160 pixels."
@@ -168,8 +171,9 @@ def upgrade(data: dict[str, Any]) -> dict[str, Any]:
     version = int(data.get("schema_version", 1))
     if version > SCHEMA_VERSION:
         raise InvalidInput(
-            f"The settings file was written by a newer clinic_app (schema {version}); "
-            "update the application or delete the settings file to start afresh."
+            "The settings file was written by a newer clinic_app (schema {version}); update "
+            "the application or delete the settings file to start afresh.",
+            version=version
         )
     while version < SCHEMA_VERSION:
         data = _UPGRADES[version](data)
@@ -201,16 +205,18 @@ def _check_types(kwargs: dict[str, Any]) -> None:
         if not isinstance(value, kind) or isinstance(value, bool):
             words = "a whole number" if kind is int else "text in quotes"
             raise InvalidInput(
-                f"The settings file says {key} is {json.dumps(value)[:40]}, which is not "
-                f"{words}; correct it in Settings (or in {settings_path()}), or delete the "
-                "file to start from the defaults.")
+                "The settings file says {key} is {json}, which is not {words}; correct it in "
+                "Settings (or in {settings_path}), or delete the file to start from the "
+                "defaults.",
+                key=key, json=json.dumps(value)[:40], words=words, settings_path=settings_path())
     files = kwargs.get("model_files")
     if files is not None and not (isinstance(files, dict) and all(
             isinstance(v, dict) and isinstance(v.get("path", ""), str)
             and isinstance(v.get("sha256", ""), str) for v in files.values())):
         raise InvalidInput("The model files in the settings file are not a list of paths; "
                            "choose them again in Settings (or delete model_files from "
-                           f"{settings_path()}).")
+                           "{settings_path}).",
+                           settings_path=settings_path())
     suit = kwargs.get("suit")
     if suit is not None and not isinstance(suit, dict):
         raise InvalidInput("The suit colour in the settings file is not a pair of HSV bounds; "
@@ -220,8 +226,9 @@ def _check_types(kwargs: dict[str, Any]) -> None:
 def from_dict(data: dict[str, Any]) -> AppSettings:
     version = data.get("schema_version", 1)
     if not isinstance(version, int) or isinstance(version, bool):
-        raise InvalidInput(f"The settings file's schema_version {json.dumps(version)[:40]} is "
-                           "not a whole number; delete the file to start from the defaults.")
+        raise InvalidInput("The settings file's schema_version {json} is not a whole number; "
+                           "delete the file to start from the defaults.",
+                           json=json.dumps(version)[:40])
     data = upgrade(dict(data))
     known = {f.name for f in dataclasses.fields(AppSettings)}
     kwargs = {k: v for k, v in data.items() if k in known}

@@ -169,8 +169,8 @@ def validate_recording(db: Database, recording_id: int, ref: Reference, *,
     for run in runs:
         newest[run.placement.value] = run
     if not newest:
-        raise InvalidInput(f"Recording {recording_id} has no finished run to validate; process "
-                           "it first.")
+        raise InvalidInput("Recording {recording_id} has no finished run to validate; process "
+                           "it first.", recording_id=recording_id)
     skeletons = SkeletonRepository(db)
     out: list[PlacementValidation] = []
     for name, run in newest.items():

@@ -44,7 +44,7 @@ from PySide6.QtWidgets import (
 )
 
 from clinic_app.gui import i18n
-from clinic_app.gui.catalogue_pt import PT
+from clinic_app.language.catalogue_pt import PT
 from clinic_app.services import records
 from tests.conftest import shared_file
 from tests.gui.conftest import screenshot

@@ -127,3 +127,36 @@ def test_a_stretch_faces_shown_cancel_and_refusals(run, database, tmp_path):
     assert (tmp_path / "stretch.mp4").exists()
     with pytest.raises(ClinicError, match="exists"):  # nor over a file without --overwrite
         export_video(database, done.id, tmp_path / "stretch.mp4")
+
+
+def test_the_words_drawn_follow_the_language_of_the_export(run, database, tmp_path):
+    """The same stretch exported in English and in Portuguese, decoded back: the two videos
+    differ where words are drawn (the person's label, the time, the date) and nowhere else."""
+    from clinic_app.services.video_export import caption_text, person_label, time_text
+
+    done, rec = run
+    track = runs.load_run_series(database, done.id)[0].track_id
+    runs.set_manual_role(database, done.id, track, "child")
+    assert person_label("child", track, "pt") == f"Criança (pessoa {track})"
+    assert person_label("child", track, "en") == f"Child (person {track})"
+    assert time_text(65.3, "pt") == "01:05,3" and time_text(65.3, "en") == "01:05.3"
+    import datetime as dt
+
+    assert caption_text("C041", dt.date(2026, 2, 2), "pt") == "C041  02/02/2026"
+    videos = {lang: export_video(database, done.id, tmp_path / f"{lang}.mp4", start_s=0,
+                                 end_s=12 / rec.fps, lang=lang) for lang in ("en", "pt")}
+    en, pt = (_decode(videos[lang].path)[2] for lang in ("en", "pt"))
+    assert len(en) == len(pt) == 12
+    k = 10
+    h, w = en[k].shape[:2]
+    scale = max(h, w) / 1000.0
+    words = np.zeros((h, w), bool)
+    words[: int(170 * scale), : int(700 * scale)] = True  # the time and the caption
+    for s in runs.load_run_series(database, done.id):
+        rows = np.flatnonzero(s.frames == k)
+        if rows.size and s.valid[rows[0]] and str(s.role) != "not-a-person":
+            x0, y0 = (max(0, int(v)) for v in s.boxes[rows[0]][:2])
+            words[y0: y0 + int(90 * scale), x0: x0 + int(600 * scale)] = True
+    differs = np.abs(en[k].astype(int) - pt[k].astype(int)).max(axis=2) > 40
+    assert differs[words].sum() > 200  # "Criança (pessoa N)" drawn where "Child (person N)" was
+    assert differs[~words].mean() < 0.001  # the skeletons, boxes and picture are the same

@@ -128,9 +128,12 @@ class BlazePoseEstimator:
         num_threads: int = 2,
     ) -> None:
         if detect_interval < 1:
-            raise InvalidInput(f"detect_interval must be 1 or more frames, not {detect_interval}.")
+            raise InvalidInput("detect_interval must be 1 or more frames, not "
+                               "{detect_interval}.",
+                               detect_interval=detect_interval)
         if max_people < 1:
-            raise InvalidInput(f"max_people must be 1 or more, not {max_people}.")
+            raise InvalidInput("max_people must be 1 or more, not {max_people}.",
+                               max_people=max_people)
         files = verify_model_files(Path(models_dir) if models_dir is not None else None)
         self.detector = PoseDetector(
             files["pose_detection.tflite"], num_threads=num_threads, min_score=min_detection_score
@@ -143,7 +146,8 @@ class BlazePoseEstimator:
         self.tile_interval = int(tile_interval or 3 * detect_interval)
         self.search_frames = int(search_frames)
         if self.tile_interval < 1:
-            raise InvalidInput(f"tile_interval must be 1 or more frames, not {tile_interval}.")
+            raise InvalidInput("tile_interval must be 1 or more frames, not {tile_interval}.",
+                               tile_interval=tile_interval)
         self.tiles = bool(tiles)
         self.tile_fraction = float(tile_fraction)
         self.tile_overlap = float(tile_overlap)
@@ -153,7 +157,8 @@ class BlazePoseEstimator:
         self.min_person_fraction = float(min_person_fraction)
         if not 0.0 < self.min_person_fraction <= 1.0:
             raise InvalidInput("The smallest expected person must be a share of the frame's "
-                               f"height between 0 and 1, not {min_person_fraction}.")
+                               "height between 0 and 1, not {min_person_fraction}.",
+                               min_person_fraction=min_person_fraction)
         self.search_per_frame = max(1, int(search_per_frame))
         self.finder = Finder(self.landmarks, search_frames=self.search_frames,
                              search_per_frame=self.search_per_frame,

@@ -44,8 +44,8 @@ def resolve_device(device: str) -> str:
         raise InvalidInput("The CRMH backend was asked to run on the GPU (cuda), but this "
                            "computer's torch sees no CUDA device; choose device cpu.")
     if device != "cpu" and not device.startswith("cuda"):
-        raise InvalidInput(f"Unknown device {device!r} for the CRMH backend; choose cpu, cuda "
-                           "or auto.")
+        raise InvalidInput("Unknown device {device!r} for the CRMH backend; choose cpu, cuda "
+                           "or auto.", device=device)
     return device
 
 

@@ -105,8 +105,9 @@ def check_file(folder: Path, name: str, chosen: Chosen | None = None) -> FileSta
         MEAN_PARAMS: sf.load_mean_params,
     }
     if name not in checks:
-        raise InvalidInput(f"The CRMH backend has no model file {name!r}; its files are "
-                           f"{', '.join(FILE_NAMES)}.")
+        raise InvalidInput("The CRMH backend has no model file {name!r}; its files are "
+                           "{file_names}.",
+                           name=name, file_names=', '.join(FILE_NAMES))
     return _probe(folder, name, chosen, checks[name])
 
 
@@ -146,9 +147,9 @@ def _check_npz(path: Path) -> None:
 
     model = load_smpl(path)
     if model.mean_pose is None or model.J_regressor_extra is None:
-        raise InvalidInput(f"{path.name} holds the body but not CRMH's regressors and mean "
+        raise InvalidInput("{path_name} holds the body but not CRMH's regressors and mean "
                            "parameters; make it again with `clinic-app models convert-smpl` "
-                           "and all four files.")
+                           "and all four files.", path_name=path.name)
 
 
 def describe(states: list[FileState]) -> str:
@@ -169,9 +170,9 @@ def require_crmh_files(folder: Path, *, need_checkpoint: bool = True,
     states = check_crmh_files(folder, need_checkpoint=need_checkpoint, chosen=chosen)
     if any(not s.usable for s in states):
         raise ModelFilesMissing(
-            f"The CRMH backend cannot start: {describe(states)}. Choose the files in Settings "
-            "(or put them in the model folder) and check them with `clinic-app models check "
-            "--backend crmh`.",
+            "The CRMH backend cannot start: {states}. Choose the files in Settings (or put "
+            "them in the model folder) and check them with `clinic-app models check --backend "
+            "crmh`.", states=describe(states),
             details="\n".join(f"{s.name}: {s.state} {s.path}" for s in states))
     return states
 

@@ -128,8 +128,9 @@ def published_state_dict(raw: object, source: str) -> dict[str, torch.Tensor]:
     """The network's weights out of an mmcv checkpoint dictionary (or a bare state dict)."""
     state = raw.get("state_dict", raw) if isinstance(raw, dict) else None
     if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor) for v in state.values()):
-        raise InvalidInput(f"{source} is not a CRMH checkpoint: it holds no state_dict of "
-                           "tensors. Use the checkpoint the CRMH authors publish.")
+        raise InvalidInput("{source} is not a CRMH checkpoint: it holds no state_dict of "
+                           "tensors. Use the checkpoint the CRMH authors publish.",
+                           source=source)
     return {k.removeprefix("module."): v for k, v in state.items()}
 
 
@@ -143,10 +144,11 @@ def load_checkpoint(network: CRMHNetwork, path: str | Path) -> dict[str, object]
     try:
         raw = torch.load(path, map_location="cpu", weights_only=True)
     except FileNotFoundError:
-        raise InvalidInput(f"The CRMH checkpoint {path} does not exist.") from None
+        raise InvalidInput("The CRMH checkpoint {path} does not exist.", path=path) from None
     except Exception as exc:  # a damaged file, or one that needs code to unpickle
-        raise InvalidInput(f"{path} cannot be read as a CRMH checkpoint (a torch file of "
+        raise InvalidInput("{path} cannot be read as a CRMH checkpoint (a torch file of "
                            "tensors); use the checkpoint the CRMH authors publish.",
+                           path=path,
                            details=f"{type(exc).__name__}: {exc}") from exc
     load_state(network, published_state_dict(raw, str(path)), str(path))
     meta = raw.get("meta") if isinstance(raw, dict) else None
@@ -166,7 +168,8 @@ def load_state(network: CRMHNetwork, state: dict[str, torch.Tensor], source: str
                             ("of another shape", wrong)):
             if keys:
                 parts.append(f"{len(keys)} {label} (first: {keys[0]})")
-        raise InvalidInput(f"{source} is not the CRMH network's checkpoint: weights "
-                           f"{'; '.join(parts)}. Use the checkpoint the CRMH authors publish.",
+        raise InvalidInput("{source} is not the CRMH network's checkpoint: weights {parts}. "
+                           "Use the checkpoint the CRMH authors publish.",
+                           source=source, parts='; '.join(parts),
                            details="\n".join(missing + unexpected + wrong)[:4000])
     network.load_state_dict(weights, strict=True)

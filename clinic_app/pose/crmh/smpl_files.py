@@ -75,8 +75,9 @@ class SMPLModelData:
 
 def _shape_error(name: str, what: str, got: Any, source: str) -> InvalidInput:
     return InvalidInput(
-        f"{source} is not an SMPL model file this application can use: its {name} should be "
-        f"{what} but is {got}; use the neutral SMPL model from {SMPL_SOURCE}.")
+        "{source} is not an SMPL model file this application can use: its {name} should be "
+        "{what} but is {got}; use the neutral SMPL model from {smpl_source}.",
+        source=source, name=name, what=what, got=got, smpl_source=SMPL_SOURCE)
 
 
 def _dense(value: Any) -> np.ndarray:
@@ -93,8 +94,9 @@ def _model_from_mapping(raw: dict[str, Any], source: str) -> SMPLModelData:
     needed = ("v_template", "shapedirs", "posedirs", "J_regressor", "weights", "kintree_table", "f")
     missing = [k for k in needed if k not in raw]
     if missing:
-        raise InvalidInput(f"{source} is not an SMPL model file: it has no {', '.join(missing)}; "
-                           f"use the neutral SMPL model from {SMPL_SOURCE}.")
+        raise InvalidInput("{source} is not an SMPL model file: it has no {missing}; use the "
+                           "neutral SMPL model from {smpl_source}.",
+                           source=source, missing=', '.join(missing), smpl_source=SMPL_SOURCE)
     arr = {k: _dense(raw[k]) for k in needed}
     expect = {
         "v_template": (NUM_VERTICES, 3), "posedirs": (NUM_VERTICES, 3, NUM_POSE_BLEND),
@@ -110,8 +112,10 @@ def _model_from_mapping(raw: dict[str, Any], source: str) -> SMPLModelData:
     parents = arr["kintree_table"][0].astype(np.int64)
     parents[0] = -1  # the official file stores the root's parent as 2**32 - 1
     if any(not 0 <= parents[i] < i for i in range(1, NUM_JOINTS)):
-        raise InvalidInput(f"{source}: the kinematic tree is not SMPL's (each joint's parent must "
-                           f"come before it); use the neutral SMPL model from {SMPL_SOURCE}.")
+        raise InvalidInput("{source}: the kinematic tree is not SMPL's (each joint's parent "
+                           "must come before it); use the neutral SMPL model from "
+                           "{smpl_source}.",
+                           source=source, smpl_source=SMPL_SOURCE)
     faces = arr["f"].astype(np.int64)
     if faces.min() < 0 or faces.max() >= NUM_VERTICES:
         raise _shape_error("f", "vertex indices 0..6889", f"{faces.min()}..{faces.max()}", source)
@@ -137,7 +141,8 @@ class _ChumpyArray:
     def data(self) -> np.ndarray:
         if "x" not in self.state:
             raise InvalidInput("A chumpy array in the SMPL file holds no data (`x`); the file "
-                               f"is not a plain SMPL model. Use the model from {SMPL_SOURCE}.")
+                               "is not a plain SMPL model. Use the model from {smpl_source}.",
+                               smpl_source=SMPL_SOURCE)
         return np.asarray(self.state["x"])
 
 
@@ -185,13 +190,16 @@ def load_smpl_pkl(path: str | Path) -> SMPLModelData:
         with open(path, "rb") as fh:
             raw = _SMPLUnpickler(fh, encoding="latin1").load()
     except OSError as exc:
-        raise InvalidInput(f"The SMPL model file {path} cannot be read: {exc.strerror}.") from exc
+        raise InvalidInput("The SMPL model file {path} cannot be read: {strerror}.",
+                           path=path, strerror=exc.strerror) from exc
     except (pickle.UnpicklingError, EOFError, ValueError, TypeError, AttributeError) as exc:
-        raise InvalidInput(f"{path} is not an SMPL model file (.pkl) this application can read; "
-                           f"use the neutral SMPL model from {SMPL_SOURCE}.",
+        raise InvalidInput("{path} is not an SMPL model file (.pkl) this application can read; "
+                           "use the neutral SMPL model from {smpl_source}.",
+                           path=path, smpl_source=SMPL_SOURCE,
                            details=f"{type(exc).__name__}: {exc}") from exc
     if not isinstance(raw, dict):
-        raise InvalidInput(f"{path} is not an SMPL model file: it holds no table of arrays.")
+        raise InvalidInput("{path} is not an SMPL model file: it holds no table of arrays.",
+                           path=path)
     return _model_from_mapping(raw, str(path))
 
 
@@ -202,12 +210,12 @@ def load_smpl_npz(path: str | Path) -> SMPLModelData:
         with np.load(path, allow_pickle=False) as npz:
             raw = {k: npz[k] for k in npz.files}
     except OSError as exc:
-        raise InvalidInput(f"The SMPL model file {path} cannot be read: {exc}.") from exc
+        raise InvalidInput("The SMPL model file {path} cannot be read: {exc}.", path=path, exc=exc) from exc
     except (ValueError, zipfile.BadZipFile) as exc:  # object arrays (smplx's npz) or not a zip
         raise InvalidInput(
-            f"{path} is not an SMPL .npz this application can read (it holds Python objects or "
-            "is not an .npz); give the official .pkl instead, or convert it with "
-            "`clinic-app models convert-smpl`.", details=str(exc)) from exc
+            "{path} is not an SMPL .npz this application can read (it holds Python objects or "
+            "is not an .npz); give the official .pkl instead, or convert it with `clinic-app "
+            "models convert-smpl`.", path=path, details=str(exc)) from exc
     model = _model_from_mapping(raw, str(path))
     if "J_regressor_extra" in raw or "J_regressor_h36m" in raw or "mean_pose" in raw:
         mean = (raw["mean_pose"], raw["mean_shape"]) if "mean_pose" in raw else None
@@ -220,8 +228,9 @@ def load_smpl(path: str | Path) -> SMPLModelData:
     """SMPL from a .pkl or .npz, chosen by the file's first bytes (a zip is an .npz)."""
     path = Path(path)
     if not path.is_file():
-        raise InvalidInput(f"The SMPL model file {path} does not exist; obtain it from "
-                           f"{SMPL_SOURCE}.")
+        raise InvalidInput("The SMPL model file {path} does not exist; obtain it from "
+                           "{smpl_source}.",
+                           path=path, smpl_source=SMPL_SOURCE)
     with open(path, "rb") as fh:
         head = fh.read(4)
     return load_smpl_npz(path) if head.startswith(b"PK") else load_smpl_pkl(path)
@@ -230,8 +239,9 @@ def load_smpl(path: str | Path) -> SMPLModelData:
 def _regressor(value: Any, rows: int, name: str) -> np.ndarray:
     arr = _dense(value).astype(np.float64)
     if arr.shape != (rows, NUM_VERTICES):
-        raise InvalidInput(f"{name} should be a ({rows}, {NUM_VERTICES}) joint regressor but its "
-                           f"shape is {arr.shape}; use the file CRMH's data folder provides.")
+        raise InvalidInput("{name} should be a ({rows}, {num_vertices}) joint regressor but "
+                           "its shape is {shape}; use the file CRMH's data folder provides.",
+                           name=name, rows=rows, num_vertices=NUM_VERTICES, shape=arr.shape)
     return arr
 
 
@@ -241,7 +251,7 @@ def load_regressor(path: str | Path, rows: int) -> np.ndarray:
     try:
         value = np.load(path, allow_pickle=False)
     except (OSError, ValueError) as exc:
-        raise InvalidInput(f"The joint regressor {path} cannot be read as a .npy array.",
+        raise InvalidInput("The joint regressor {path} cannot be read as a .npy array.", path=path,
                            details=str(exc)) from exc
     return _regressor(value, rows, path.name)
 
@@ -250,8 +260,9 @@ def _mean(pose: Any, shape: Any) -> tuple[np.ndarray, np.ndarray]:
     pose = np.asarray(pose, dtype=np.float64).reshape(-1)
     shape = np.asarray(shape, dtype=np.float64).reshape(-1)
     if pose.shape != (3 * NUM_JOINTS,) or shape.shape != (NUM_BETAS,):
-        raise InvalidInput(f"The SMPL mean parameters should be a pose of 72 and a shape of 10 "
-                           f"values, not {pose.shape[0]} and {shape.shape[0]}.")
+        raise InvalidInput("The SMPL mean parameters should be a pose of 72 and a shape of 10 "
+                           "values, not {shape} and {shape2}.",
+                           shape=pose.shape[0], shape2=shape.shape[0])
     return pose, shape
 
 
@@ -264,8 +275,8 @@ def load_mean_params(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
         with h5py.File(path, "r") as h5:
             return _mean(h5["pose"][()], h5["shape"][()])
     except (OSError, KeyError) as exc:
-        raise InvalidInput(f"{path} is not the SMPL mean-parameter file (an HDF5 file with "
-                           "`pose` and `shape`).", details=str(exc)) from exc
+        raise InvalidInput("{path} is not the SMPL mean-parameter file (an HDF5 file with "
+                           "`pose` and `shape`).", path=path, details=str(exc)) from exc
 
 
 def write_smpl_npz(model: SMPLModelData, path: str | Path) -> Path:

@@ -1,0 +1,41 @@
+"""A sentence for the user that remembers how it was made: its English template and fields.
+
+The core is language-free: it writes its sentences in English, as `Sentence(template,
+**fields)`, which *is* the filled English text (a `str`, so the command line prints it as it
+always did) and keeps `template` and `fields` beside it, so that a window in another language
+can look the template up in its catalogue and fill in the same fields (gui.i18n.sentence_text).
+Errors (domain.errors.ClinicError) and progress messages (domain.task.TaskContext) carry
+their sentences this way.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+
+class Sentence(str):
+    """The English text of `template` filled with `fields`, which it keeps."""
+
+    template: str
+    fields: dict[str, object]
+
+    def __new__(cls, template: str, /, **fields: object) -> Sentence:
+        made = super().__new__(cls, template.format(**fields) if fields else template)
+        made.template = template
+        made.fields = dict(fields)
+        return made
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # across a process pipe (the processing child) as its template and fields
+        return (_sentence, (self.template, self.fields))
+
+
+def _sentence(template: str, fields: dict[str, object]) -> Sentence:
+    return Sentence(template, **fields)
+
+
+def template_of(text: str) -> tuple[str, dict[str, object]]:
+    """(template, fields) of a text: its own where it is a Sentence, else the text itself."""
+    if isinstance(text, Sentence):
+        return text.template, text.fields
+    return str(text), {}
