@@ -23,7 +23,10 @@ and depth parts, the error left with every joint at the reference's depth on its
 (what the 2D joints and the joint definitions alone leave), the best clock shift, frames better
 with left and right exchanged, the worst frames; and the fit with the reference's own bone
 directions as its prior in place of the backend body's (what perfect 3D directions would give:
-a limit, not a placement).
+a limit, not a placement), and with parts of the reference only (limits too): each bone's
+depth sign (what resolving the one view's front/behind ambiguity perfectly would give), each
+bone's depth component with the backend's sign, the reference's bone-length proportions (the
+recorded stature still sets the scale), and those proportions with the reference's directions.
 """
 
 from __future__ import annotations
@@ -142,10 +145,55 @@ def reference_fit_joints(truth: np.ndarray) -> np.ndarray:
     return out
 
 
+#: Bone groups whose reference lengths mean what the fitted skeleton's do (the reference's
+#: Head is the head top, not the ears' midpoint, so neck and face are left out).
+_REFERENCE_GROUPS = ("hip", "thigh", "shank", "trunk", "shoulder", "upper_arm", "forearm")
+
+
+def reference_proportions(truth: np.ndarray) -> dict[str, float]:
+    """Median bone-group lengths (m) of the reference (F, 21, 3) BODY_25B joints."""
+    from clinic_app.geometry.anthropometry import BONE_GROUP, FIT_PARENTS
+
+    ref = reference_fit_joints(truth)
+    per_group: dict[str, list[float]] = {}
+    for j, group in BONE_GROUP.items():
+        if group in _REFERENCE_GROUPS:
+            bone = np.linalg.norm(ref[:, j] - ref[:, FIT_PARENTS[j]], axis=-1)
+            per_group.setdefault(group, []).append(float(np.nanmedian(bone)))
+    return {g: float(np.mean(v)) for g, v in per_group.items()}
+
+
+def mixed_prior(backend_fit: np.ndarray, reference_fit: np.ndarray, take: str) -> np.ndarray:
+    """(F, 20, 3) prior joints with bone directions partly the reference's: take "sign" (each
+    bone's depth sign the reference's, the rest the backend's) or "depth" (each bone's depth
+    component the reference's, its sign and its lateral direction the backend's)."""
+    from clinic_app.geometry.anthropometry import FIT_PARENTS
+
+    parents = np.array(FIT_PARENTS)
+    b = backend_fit[:, 1:] - backend_fit[:, parents[1:]]
+    r = reference_fit[:, 1:] - reference_fit[:, parents[1:]]
+    b = b / np.linalg.norm(b, axis=-1, keepdims=True)
+    r = r / np.linalg.norm(r, axis=-1, keepdims=True)
+    known = np.isfinite(r).all(-1)
+    if take == "sign":
+        z = np.where(known, np.sign(r[..., 2]) * np.abs(b[..., 2]), b[..., 2])
+    else:
+        z = np.where(known, np.sign(b[..., 2]) * np.abs(r[..., 2]), b[..., 2])
+    lateral = b[..., :2] / np.linalg.norm(b[..., :2], axis=-1, keepdims=True).clip(1e-9)
+    lateral = lateral * np.sqrt(np.clip(1 - z**2, 0, 1))[..., None]
+    dirs = np.concatenate([lateral, z[..., None]], -1)
+    out = np.zeros_like(backend_fit)
+    for j in range(1, len(parents)):
+        out[:, j] = out[:, parents[j]] + dirs[:, j - 1]
+    return out
+
+
 def place(series: Any, method: str, intrinsics: Any, height_m: float, size: tuple[int, int],
-          prior_fit_joints_m: np.ndarray | None = None):
+          prior_fit_joints_m: np.ndarray | None = None,
+          proportions_m: dict[str, float] | None = None):
     """The man placed by `method` (crmh-p, metric-height or fitted): (joints, fit seconds).
-    prior_fit_joints_m: the fit's preferred bone directions instead of the backend body's."""
+    prior_fit_joints_m: the fit's preferred bone directions instead of the backend body's;
+    proportions_m: bone-group lengths for the fit's proportions instead of the tables'."""
     from clinic_app.geometry.focal_fit import focal_model_from_intrinsics
     from clinic_app.geometry.placement import make_placer
     from clinic_app.pose.blazepose import BODY_STATURE_M
@@ -162,7 +210,8 @@ def place(series: Any, method: str, intrinsics: Any, height_m: float, size: tupl
     if method != "fitted":
         return placed.joints_3d, 0.0
     t0 = time.process_time()
-    fitted = fit_series(placed, intrinsics, height_m, size, prior_fit_joints_m=prior_fit_joints_m)
+    fitted = fit_series(placed, intrinsics, height_m, size, prior_fit_joints_m=prior_fit_joints_m,
+                        proportions_m=proportions_m)
     return fitted.joints_3d, time.process_time() - t0
 
 
@@ -184,6 +233,45 @@ def _long_window_fit_ms(series: Any, intrinsics: Any, height_m: float,
     )  # fmt: skip
     _, seconds = place(long, "fitted", intrinsics, height_m, size)
     return 1e3 * seconds / WINDOW_FRAMES
+
+
+#: What each limit takes from the reference (the rest is the backend body's and the tables').
+LIMITS = {
+    "depth signs": "each bone's depth sign",
+    "depth components": "each bone's depth component (its sign the backend's)",
+    "proportions": "the bone lengths' proportions",
+    "proportions and directions": "the proportions and every bone direction",
+}
+
+
+def _limits(series: Any, intrinsics: Any, height_m: float, size: tuple[int, int],
+            truth: np.ndarray) -> dict[str, dict[str, float]]:
+    """The fit with parts of the reference in place of the backend's 3D or the tables (module
+    docstring): absolute and root-aligned RMSE and depth bias of each (limits, not placements)."""
+    from clinic_app.geometry.placement import make_placer
+    from clinic_app.metrics.accuracy import placement_accuracy
+    from clinic_app.pose.skeleton_fit import to_fit_joints
+    from clinic_app.services.replacement import replace_series
+
+    placed = replace_series(series, make_placer("metric-height", intrinsics=intrinsics),
+                            height_m, size)  # fmt: skip
+    backend = to_fit_joints(placed.joints_3d.astype(np.float64), series.convention)
+    backend = backend - backend[:, :1]
+    reference = reference_fit_joints(truth)
+    lengths = reference_proportions(truth)
+    runs: dict[str, tuple[np.ndarray | None, dict[str, float] | None]] = {
+        "depth signs": (mixed_prior(backend, reference, "sign"), None),
+        "depth components": (mixed_prior(backend, reference, "depth"), None),
+        "proportions": (None, lengths),
+        "proportions and directions": (reference, lengths),
+    }
+    out = {}
+    for name, (prior, proportions) in runs.items():
+        joints, _ = place(series, "fitted", intrinsics, height_m, size, prior, proportions)
+        acc = placement_accuracy("fitted", joints, series.convention, truth, "body25b")
+        out[name] = {"rmse_m": acc.rmse_m, "rmse_root_aligned_m": acc.rmse_root_aligned_m,
+                     "depth_bias_m": acc.depth_bias_m}  # fmt: skip
+    return out
 
 
 def measure(data: Path, views: list[str], decoder: str = "pyav") -> dict[str, Any]:
@@ -217,6 +305,7 @@ def measure(data: Path, views: list[str], decoder: str = "pyav") -> dict[str, An
                           reference_fit_joints(truth))
         view_out["fitted_reference_directions"] = placement_accuracy(
             "fitted", joints, series.convention, truth, "body25b").as_dict()
+        view_out["fitted_limits"] = _limits(series, intrinsics, ref["stature_m"], size, truth)
         view_out["fit_ms_per_frame_long"] = _long_window_fit_ms(series, intrinsics,
                                                                  ref["stature_m"], size)
         fit_s = view_out["placements"]["fitted"]["fit_cpu_s"]
@@ -271,6 +360,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"  fitted with the reference's bone directions as its prior (perfect 3D "
               f"directions, a limit): {o['rmse_m']:.3f} {o['rmse_root_aligned_m']:.3f} "
               f"{o['depth_bias_m']:+.3f}")
+        for name, o in v["fitted_limits"].items():
+            print(f"  fitted with {LIMITS[name]} from the reference (a limit): {o['rmse_m']:.3f} "
+                  f"{o['rmse_root_aligned_m']:.3f} {o['depth_bias_m']:+.3f}")
         print("  where the root-aligned error lies (metres): lateral (x, y) / depth (z); "
               "absolute and root-aligned with each joint at the reference's depth on its own "
               "ray; best clock shift; frames better with left and right exchanged")

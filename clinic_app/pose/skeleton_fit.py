@@ -16,7 +16,8 @@ torch, all frames at once):
 - reprojection: sum_j c_j rho(|pi(X_j) - u_j| / (tau H_px)), c_j the 2D confidence, pi the
   pinhole camera, H_px the person's 2D height, rho(e) = log(1 + e^2) (robust to a bad joint);
 - prior: w_p (1 - cos(d_j, b_j)), b_j the backend's bone direction (it knows which limb is in
-  front, which one view's projection does not say), or directions the caller gives;
+  front, which one view's projection does not say), or directions the caller gives, smoothed
+  over time first (a Gaussian of `prior_smooth_s`: the backend's per-frame depth jitters);
 - smoothness: w_s |X_j(t+1) - 2 X_j(t) + X_j(t-1)|^2 / (H^2 dt^4), per second^2 of stature;
 - joint limits: w_l relu(bend)^2 where a knee bends forwards;
 - proportions: w_g sum (log-factor / sigma)^2, sigma = 3 % (one view sees a bone's length only
@@ -74,12 +75,18 @@ class FitWeights:
     #: known; how near the body stands, and with it how far each bone leans towards the
     #: camera, is the prior's to decide. It must weigh enough to decide it, not the number of
     #: steps: at 0.5, 400 steps instead of 150 moved the depth bias by 5-12 cm (Pose2Sim).
-    prior: float = 10.0
+    #: At 30 with 500 steps and the prior smoothed over 0.1 s, cam01's absolute RMSE went from
+    #: 0.128 to 0.121 m and cam02's from 0.132 to 0.128 m (weight 10, 300 steps, unsmoothed
+    #: before); `clinic-app bench accuracy`.
+    prior: float = 30.0
+    #: Gaussian sigma (seconds) of the prior body's smoothing over time, before its directions
+    #: are taken (0: per frame as the backend gave it).
+    prior_smooth_s: float = 0.1
     smooth: float = 2e-4
     limits: float = 10.0
     proportions: float = 0.05
     proportion_sigma: float = 0.03  # how far a bone group may stray from the tables (log)
-    iterations: int = 300  # L-BFGS steps after the roots' 30
+    iterations: int = 500  # L-BFGS steps after the roots' 30
 
 
 @dataclass
@@ -128,6 +135,21 @@ def to_fit_joints(joints: np.ndarray, convention: str) -> np.ndarray:
     return out
 
 
+def smoothed_in_time(values: np.ndarray, sigma_frames: float) -> np.ndarray:
+    """(F, ...) values smoothed along axis 0 by a Gaussian of `sigma_frames`; NaN-safe (a NaN
+    stays NaN and is left out of its neighbours' means); sigma 0 or less: unchanged."""
+    from scipy.ndimage import gaussian_filter1d
+
+    values = np.asarray(values, np.float64)
+    if sigma_frames <= 0 or len(values) < 2:
+        return values
+    ok = np.isfinite(values)
+    total = gaussian_filter1d(np.where(ok, values, 0.0), sigma_frames, axis=0, mode="nearest")
+    weight = gaussian_filter1d(ok.astype(np.float64), sigma_frames, axis=0, mode="nearest")
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(ok, total / weight, np.nan)
+
+
 def _bone_directions(fit_joints: np.ndarray) -> np.ndarray:
     """(F, 20, 3) joints -> (F, 20, 3) unit bone directions (joint 0: zero); NaN-safe."""
     parents = np.array(FIT_PARENTS)
@@ -151,6 +173,7 @@ def fit_skeleton(
     fps: float = 30.0,
     weights: FitWeights | None = None,
     prior_fit_joints_m: np.ndarray | None = None,
+    proportions_m: Mapping[str, float] | None = None,
 ) -> SkeletonFit:
     """Fit one person's skeleton over F consecutive frames (FittingError if nothing to fit).
 
@@ -160,6 +183,9 @@ def fit_skeleton(
     prior_fit_joints_m (F, 20, 3): joints of FIT_JOINTS whose bone directions the prior prefers
     instead of the backend body's (another body model's, or a reference's to measure what
     better 3D directions would give).
+    proportions_m: bone-group lengths in metres (of GROUPS; e.g. a reference's) to start from
+    instead of the anthropometric tables' (groups left out keep those); they give the
+    proportions only: the standing chain is scaled to `height_m` as always.
     """
     import time
 
@@ -181,9 +207,12 @@ def fit_skeleton(
     frames = kp.shape[0]
     if frames == 0 or not (conf > 0).any():
         raise FittingError("The skeleton cannot be fitted: no frame has a usable 2D joint.")
-    prior_dirs = _bone_directions(
+    prior_joints = (
         to_fit_joints(backend_joints_m, convention) if prior_fit_joints_m is None
         else np.asarray(prior_fit_joints_m, np.float64)
+    )
+    prior_dirs = _bone_directions(
+        smoothed_in_time(prior_joints - prior_joints[:, :1], w.prior_smooth_s * float(fps))
     )
     root0 = np.asarray(initial_root_m, np.float64)
     if not np.isfinite(root0).all():
@@ -191,7 +220,9 @@ def fit_skeleton(
     base = proportions_for(height_m)
     groups = [GROUPS.index(BONE_GROUP[j]) for j in range(1, len(FIT_JOINTS))]
     chain = [GROUPS.index(g) for g in STATURE_CHAIN]
-    base_len = np.array([base.lengths_m[g] for g in GROUPS])
+    given = dict(proportions_m or {})
+    base_len = np.array([float(given.get(g, base.lengths_m[g])) for g in GROUPS])
+    base_len *= sum(base.lengths_m[g] for g in STATURE_CHAIN) / base_len[chain].sum()
     ys = np.where(conf > 0, kp[..., 1], np.nan)
     with np.errstate(invalid="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # a frame with no joint: NaN, as meant
@@ -231,18 +262,21 @@ def fit_skeleton(
     source = torch.arange(len(FIT_JOINTS) - 1)
     source[1], source[12] = 0, 11
 
-    def forward() -> torch.Tensor:
+    inv_scale2 = 1.0 / (w.tau * hpx) ** 2
+    focal, centre = K[:2], K[2:]
+
+    def forward() -> tuple[torch.Tensor, torch.Tensor]:
+        """(joints (F, 20, 3), unit bone directions (F, 19, 3))."""
         unit = dirs / dirs.norm(dim=-1, keepdim=True).clamp_min(1e-9)
         bones = unit[:, source] * mirror * lengths()[grp][:, None]  # (F, 19, 3)
-        return root[:, None] + torch.einsum("jb,fbc->fjc", A, bones)
+        return root[:, None] + torch.einsum("jb,fbc->fjc", A, bones), unit
 
     def loss_fn() -> torch.Tensor:
-        X = forward()
-        z = X[..., 2].clamp_min(0.1)
-        proj = torch.stack([K[0] * X[..., 0] / z + K[2], K[1] * X[..., 1] / z + K[3]], -1)
-        e = (proj - uv).norm(dim=-1) / (w.tau * hpx)
-        reproj = (c * torch.log1p(e**2)).sum() / frames
-        unit = dirs / dirs.norm(dim=-1, keepdim=True).clamp_min(1e-9)
+        # as few tensor operations as the terms allow: each costs as much as its numbers here
+        X, unit = forward()
+        proj = X[..., :2] / X[..., 2:].clamp_min(0.1) * focal + centre
+        e2 = ((proj - uv) ** 2).sum(-1) * inv_scale2
+        reproj = (c * torch.log1p(e2)).sum() / frames
         pri = w.prior * (1 - (unit * prior).sum(-1)).sum() / frames
         total = reproj + pri
         if frames >= 3:
@@ -278,7 +312,7 @@ def fit_skeleton(
         torch.set_num_threads(threads)
     timings["optimise"] = time.perf_counter() - t1
     with torch.no_grad():
-        X = forward()
+        X, _ = forward()
         final = float(loss_fn())
         lens = lengths().numpy()
     joints = X.numpy().astype(np.float64)
@@ -309,15 +343,12 @@ def _limit_penalty(X: Any) -> Any:
     right = X[:, 2] - X[:, 1]
     forward = torch.linalg.cross(up, right)  # y down, z away from the camera
     forward = forward / forward.norm(dim=-1, keepdim=True).clamp_min(1e-9)
-    total = X.new_zeros(())
-    for hip, knee, ankle in ((1, 3, 5), (2, 4, 6)):
-        a = X[:, knee] - X[:, hip]
-        b = X[:, ankle] - X[:, knee]
-        a = a / a.norm(dim=-1, keepdim=True).clamp_min(1e-9)
-        b = b / b.norm(dim=-1, keepdim=True).clamp_min(1e-9)
-        bend = ((b - a) * forward).sum(-1)  # > 0: the shank swings forwards
-        total = total + torch.relu(bend).pow(2).sum()
-    return total
+    a = X[:, 3:5] - X[:, 1:3]  # thighs (left, right): hip to knee
+    b = X[:, 5:7] - X[:, 3:5]  # shanks: knee to ankle
+    a = a / a.norm(dim=-1, keepdim=True).clamp_min(1e-9)
+    b = b / b.norm(dim=-1, keepdim=True).clamp_min(1e-9)
+    bend = ((b - a) * forward[:, None]).sum(-1)  # > 0: the shank swings forwards
+    return torch.relu(bend).pow(2).sum()
 
 
 def to_convention(

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -69,13 +70,15 @@ def fit_series(
     *,
     weights: FitWeights | None = None,
     prior_fit_joints_m: np.ndarray | None = None,
+    proportions_m: Mapping[str, float] | None = None,
 ) -> SkeletonSeries:
     """The same person with joints from their fitted skeleton (camera frame, metres).
 
     `series.joints_3d` are the per-frame placed joints (first guess and backend body);
     keypoints are in the pixels of `image_size`. height_m None: the body's own stature.
     prior_fit_joints_m (len(series), 20, 3): bone directions to prefer over the backend body's
-    (pose.skeleton_fit.fit_skeleton).
+    (pose.skeleton_fit.fit_skeleton); proportions_m: bone-group lengths giving the skeleton's
+    proportions instead of the tables' (fit_skeleton).
     """
     from clinic_app.pose.skeleton_fit import fit_skeleton, to_convention, to_fit_joints
     from clinic_app.services.replacement import root_relative
@@ -96,7 +99,7 @@ def fit_series(
                 series.confidences[part].astype(np.float64), body, series.convention, k,
                 height, root0, fps=float(series.fps), weights=weights,
                 prior_fit_joints_m=None if prior_fit_joints_m is None
-                else prior_fit_joints_m[part],
+                else prior_fit_joints_m[part], proportions_m=proportions_m,
             )  # fmt: skip
         except FittingError:
             continue  # no usable 2D joint in this stretch: it keeps its first placement

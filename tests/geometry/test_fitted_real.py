@@ -43,13 +43,13 @@ def test_fitted_pelvis_and_legs_beat_metric_height(figures, view):
 
 @pytest.mark.parametrize("view", ["cam01", "cam02"])
 def test_fitted_error_is_below_metric_heights_at_the_level_reached(figures, view):
-    """Levels reached (absolute, root-aligned): 0.128 / 0.118 m on cam01, 0.132 / 0.135 m on
+    """Levels reached (absolute, root-aligned): 0.121 / 0.111 m on cam01, 0.128 / 0.128 m on
     cam02 (held out), against metric-height's 0.143 / 0.151 m absolute."""
     placements = figures["views"][view]["placements"]
     fitted = placements["fitted"]
     assert fitted["rmse_m"] < placements["metric-height"]["rmse_m"]
     assert fitted["rmse_m"] < placements["crmh-p"]["rmse_m"]
-    assert fitted["rmse_m"] < 0.137 and fitted["rmse_root_aligned_m"] < 0.142
+    assert fitted["rmse_m"] < 0.133 and fitted["rmse_root_aligned_m"] < 0.133
 
 
 @pytest.mark.parametrize("view", ["cam01", "cam02"])
@@ -62,7 +62,13 @@ def test_what_limits_the_fit_is_the_depth_of_the_body_parts(figures, view):
     why = v["placements"]["fitted"]["breakdown"]
     assert why["depth_m"] > 1.8 * why["lateral_m"], why
     assert why["on_reference_depth_root_aligned_m"] < 0.055, why
-    assert abs(why["best_shift_frames"]) <= 1
+    # no clock offset worth having: the best shift gains under 5 mm
+    assert why["best_shift_rmse_m"] > v["placements"]["fitted"]["rmse_m"] - 0.005, why
     assert not any(why["swapped_frames"].values()), why["swapped_frames"]
     limit = v["fitted_reference_directions"]["rmse_root_aligned_m"]
     assert limit < 0.095 and limit < v["placements"]["fitted"]["rmse_root_aligned_m"] - 0.03
+    # given the reference's proportions as well, the fit's shape is within the 0.08 m target;
+    # the proportions alone (with the backend's directions) gain little
+    limits = v["fitted_limits"]
+    assert limits["proportions and directions"]["rmse_root_aligned_m"] < 0.08, limits
+    assert limits["proportions"]["rmse_root_aligned_m"] > 0.1, limits
