@@ -31,7 +31,13 @@ Set-up (issue 3, "Measure"):
 Printed: 3D RMSE (eq. 5, common joints, mean over frames) and depth bias (mean z error) per
 height and depth, then per height and depth range; then the bone lengths of retargeted child
 motion (the clip scaled uniformly to 0.85-1.20 m, and with child proportions) against the
-child's own, with the body at the regressor's size and at the recorded height.
+child's own, with the body at the regressor's size and at the recorded height, as placed per
+frame and as the filtered series processing stores beside it (pose.filtering, its default
+parameters), with the worst bone named. A bone's length is its median over frames; the
+regressor's per-frame joint noise does move it: |b + n| is longer than |b| on average, by
+about sigma^2 / |b| for 3D noise sigma, which is 3-10 % on the child's 5-10 cm bones (neck,
+head, chest links, feet) with this simulation's 1.5 cm at adult size; a uniform scale cannot
+cause it (it scales every bone alike). The filtered series removes most of that jitter.
 """
 
 from __future__ import annotations
@@ -163,6 +169,12 @@ class PlacementBench:
     #: (method, height, proportions, at recorded height) -> (mean over bones of the median
     #: |placed / true length - 1| over frames, the worst bone's)
     bones: dict[tuple[str, float, bool, bool], tuple[float, float]] = field(default_factory=dict)
+    #: the same for the filtered series (pose.filtering's defaults), at the recorded height
+    bones_filtered: dict[tuple[str, float, bool], tuple[float, float]] = field(
+        default_factory=dict
+    )
+    #: (method, height, proportions, filtered) -> the worst bone at the recorded height
+    worst_bone: dict[tuple[str, float, bool, bool], str] = field(default_factory=dict)
 
 
 METHODS = ("crmh", "crmh-p", "crmh-p+lat", "metric-height")
@@ -275,22 +287,60 @@ def measure(
                         scale = np.ones(len(people))  # the regressor's own size
                     bench.bones[(name, height, proportions, at_height)] = bone_errors(
                         model * scale[:, None, None], true)
+                placed = model * (own * height_scale(model, "cmu31", height, placer=placer)
+                                  )[:, None, None]  # fmt: skip
+                smooth = _filtered(placed, motion.fps / max(1, stride))
+                bench.bones_filtered[(name, height, proportions)] = bone_errors(smooth, true)
+                for filtered, joints in ((False, placed), (True, smooth)):
+                    bench.worst_bone[(name, height, proportions, filtered)] = worst_bone(
+                        joints, true)
     return bench
 
 
-def bone_errors(placed: np.ndarray, true: np.ndarray) -> tuple[float, float]:
-    """(mean over bones, worst bone) of |placed / true - 1| of each bone's length as the
-    skeleton holds it (the median over frames, which the regressor's per-frame joint noise
-    does not move); (F, 31, 3) cmu31 joints, metres."""
+def _filtered(joints: np.ndarray, fps: float) -> np.ndarray:
+    """(F, 31, 3) placed joints -> the filtered series processing stores (default filter)."""
+    from clinic_app.domain.skeleton import SkeletonSeries, TrackRole
+    from clinic_app.pose.filtering import filter_series
+
+    n = len(joints)
+    series = SkeletonSeries(
+        run_id=None, track_id=0, role=TrackRole.UNKNOWN, convention="cmu31",
+        frames=np.arange(n, dtype=np.int32), joints_3d=joints.astype(np.float32),
+        keypoints_2d=np.zeros((n, joints.shape[1], 2), np.float32),
+        confidences=np.ones((n, joints.shape[1]), np.float32),
+        boxes=np.zeros((n, 4), np.float32), valid=np.ones(n, bool), fps=fps,
+    )  # fmt: skip
+    return filter_series(series).joints_3d.astype(np.float64)
+
+
+def _bone_ratios(placed: np.ndarray, true: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """Each compared bone's median placed / true length - 1, and the bones' names."""
     from clinic_app.geometry.conventions import get_convention
 
-    bones = np.array(get_convention("cmu31").bones)
+    conv = get_convention("cmu31")
+    bones = np.array(conv.bones)
+
     def lengths(j: np.ndarray) -> np.ndarray:
         return np.linalg.norm(j[:, bones[:, 0]] - j[:, bones[:, 1]], axis=-1)
 
     ref = np.median(lengths(true), axis=0)
     keep = ref > _MIN_BONE_M
-    err = np.abs(np.median(lengths(placed), axis=0)[keep] / ref[keep] - 1.0)
+    names = [f"{conv.joints[a]}-{conv.joints[b]}" for a, b in bones[keep]]
+    return np.median(lengths(placed), axis=0)[keep] / ref[keep] - 1.0, names
+
+
+def worst_bone(placed: np.ndarray, true: np.ndarray) -> str:
+    """The bone whose median length is furthest from the true one, e.g. 'Neck-Head +4.1%'."""
+    ratios, names = _bone_ratios(placed, true)
+    k = int(np.argmax(np.abs(ratios)))
+    return f"{names[k]} {ratios[k]:+.1%}"
+
+
+def bone_errors(placed: np.ndarray, true: np.ndarray) -> tuple[float, float]:
+    """(mean over bones, worst bone) of |placed / true - 1| of each bone's length as the
+    skeleton holds it (the median over frames; the regressor's per-frame joint noise lengthens
+    the short bones, module docstring); (F, 31, 3) cmu31 joints, metres."""
+    err = np.abs(_bone_ratios(placed, true)[0])
     return float(err.mean()), float(err.max())
 
 
@@ -346,6 +396,18 @@ def run(args: argparse.Namespace) -> int:
                 a = b.bones[(m, height, proportions, False)]
                 o = b.bones[(m, height, proportions, True)]
                 cells.append(f"{a[0]:>13.1%}/{a[1]:<5.0%} {o[0]:>5.1%}/{o[1]:<4.0%}")
+            label = "child proportions" if proportions else "scaled uniformly"
+            print(f"{height:>6.2f} {label:>18} | " + " | ".join(cells))
+    print("the same at the recorded height, placed per frame and as the filtered series "
+          "processing stores (mean / worst bone, and which bone is worst)")
+    for height in BONE_HEIGHTS_M:
+        for proportions in (False, True):
+            cells = []
+            for m in METHODS:
+                o, f = b.bones[(m, height, proportions, True)], b.bones_filtered[(m, height, proportions)]
+                cells.append(f"{m} {o[0]:.1%}/{o[1]:.1%} ({b.worst_bone[(m, height, proportions, False)]})"
+                             f" filtered {f[0]:.1%}/{f[1]:.1%} "
+                             f"({b.worst_bone[(m, height, proportions, True)]})")
             label = "child proportions" if proportions else "scaled uniformly"
             print(f"{height:>6.2f} {label:>18} | " + " | ".join(cells))
     print()

@@ -53,3 +53,19 @@ def test_a_retargeted_child_has_the_childs_bone_lengths() -> None:
             # with a child's proportions a uniform scale cannot fit every bone, but it is
             # much nearer than the adult body
             assert b.bones[(m, height, True, True)][0] < 0.5 * b.bones[(m, height, True, False)][0]
+
+
+def test_every_bone_of_the_stored_retargeted_child_is_within_5_percent() -> None:
+    """The CMU clip scaled uniformly to a 0.85-1.20 m child, placed at the recorded height: in
+    the filtered series processing stores, every bone's median length is within 5 % of the
+    child's. Per frame the regressor's joint noise lengthens the 5-10 cm bones (neck, head) by
+    up to 6-7 %: a bias of the noise (module docstring of the benchmark), not of the scale."""
+    b = bench.measure(shared_file("cmu_bvh/131_01.bvh"), heights_m=(1.05,), depths_m=(2.2,))
+    raw_worst = []
+    for height in bench.BONE_HEIGHTS_M:
+        for m in bench.METHODS:
+            mean, worst = b.bones_filtered[(m, height, False)]
+            assert worst < 0.05, (m, height, worst, b.worst_bone[(m, height, False, True)])
+            assert mean < 0.02
+            raw_worst.append(b.bones[(m, height, False, True)][1])
+    assert max(raw_worst) > 0.05  # what the filter removes: the per-frame noise's bias
