@@ -120,3 +120,27 @@ def test_progress_sends_its_template_with_the_english():
                                   "Not decided", "{role} (person {track})"])
 def test_the_video_words_are_in_the_catalogue(word):
     assert word in language.catalogue("pt")
+
+
+def test_a_reason_kept_as_text_in_the_database_is_read_back_and_translated():
+    """A person's role reason is stored as its English text; the window reads it back into
+    its template and fields (nested too) and shows the Portuguese (who_controller)."""
+    from clinic_app.gui import i18n
+
+    stored = str(Sentence(
+        "the adult beside the child: same posture in {agreement:.0%} of shared frames, feet in "
+        "view {in_view:.0%}, {posture}", agreement=0.8, in_view=0.95,
+        posture=Sentence("{posture} {share:.0%} of the time", posture="standing", share=0.9)))
+    assert language.parse(stored)[0].startswith("the adult beside the child")
+    i18n.set_language("pt")
+    try:
+        assert i18n.core_message(stored) == ("o adulto junto da criança: mesma postura em 80% "
+                                             "das imagens partilhadas, pés visíveis 95%, de pé "
+                                             "90% do tempo")
+        assert i18n.core_message("heights tried both ways on 40 frames: cost 0.12 m against "
+                                 "0.56 m") == ("alturas experimentadas nos dois sentidos em 40 "
+                                               "imagens: custo de 0,12 m contra 0,56 m")
+        assert i18n.core_message("an English text the core never said") == ""
+    finally:
+        i18n.set_language("en")
+    assert i18n.core_message(stored) == stored

@@ -74,7 +74,7 @@ def error_text(exc: BaseException) -> str:
     from clinic_app.domain.errors import ClinicError
 
     if isinstance(exc, ClinicError):
-        return catalogues.translate(_current[0], exc.template, **exc.fields)
+        return catalogues.translate(_current[0], exc.user_message)  # a Sentence
     return str(exc)
 
 
@@ -84,6 +84,8 @@ def core_message(text: str) -> str:
     English among translated words (tests/test_core_sentences.py keeps there being none)."""
     if catalogues.has(_current[0], text):
         return sentence_text(text)
+    if catalogues.parse(str(text)) is not None:  # a core sentence stored as text (a reason)
+        return catalogues.translate(_current[0], str(text), stored=True)
     return ""
 
 

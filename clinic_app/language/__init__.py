@@ -10,6 +10,8 @@ the video's words; clinic_app.language.sentences finds every core sentence in th
 
 from __future__ import annotations
 
+import functools
+import re
 import string
 from typing import Any
 
@@ -31,13 +33,20 @@ class _Filler(string.Formatter):
     """Fills a translated template: a field that is itself an English sentence or a word the
     catalogue holds is translated too; numbers get a decimal comma in Portuguese."""
 
-    def __init__(self, lang: str) -> None:
+    def __init__(self, lang: str, stored: bool = False) -> None:
         super().__init__()
         self.lang = lang
+        self.stored = stored
 
     def format_field(self, value: Any, format_spec: str) -> str:
         if isinstance(value, str):
-            value = translate(self.lang, value)
+            value = translate(self.lang, value, stored=self.stored)
+            if self.stored and self.lang == "pt" and _DECIMAL.fullmatch(value):
+                value = value.replace(".", ",")  # a number read back from stored text
+            try:
+                return super().format_field(value, format_spec)
+            except (TypeError, ValueError):  # a number read back as text keeps its own format
+                return value
         text = super().format_field(value, format_spec)
         if self.lang == "pt" and isinstance(value, float | int) and not isinstance(value, bool):
             text = text.replace(".", ",")
@@ -50,17 +59,64 @@ class _Filler(string.Formatter):
         return super().convert_field(value, conversion)
 
 
-def translate(lang: str, text: str, /, **fields: object) -> str:
+def translate(lang: str, text: str, /, *, stored: bool = False, **fields: object) -> str:
     """`text` (English; a Sentence brings its own template and fields) in `lang`, its fields
-    filled in. A text the catalogue does not hold is filled in English."""
+    filled in. A text the catalogue does not hold is filled in English; where `stored`, a plain
+    text is first read back into its template and fields (`parse`: a sentence kept in the
+    database as text, such as a person's role reason)."""
     from clinic_app.domain.sentence import template_of
 
     template, own = template_of(text)
     fields = {**own, **fields}
     words = catalogue(lang).get(template)
+    if words is None and stored and not fields and lang != "en":
+        found = parse(template)
+        if found is not None:
+            template, fields = found
+            words = catalogue(lang)[template]
     if words is None:
         return template.format(**fields) if fields else template
-    return _Filler(lang).format(words, **fields) if fields else words
+    return _Filler(lang, stored).format(words, **fields) if fields else words
+
+
+_DECIMAL = re.compile(r"-?\d+\.\d+")
+
+
+def parse(text: str) -> tuple[str, dict[str, object]] | None:
+    """The English template and fields of `text`, a core sentence kept as plain text: the most
+    specific of the catalogue's core templates that the whole text matches (fields as text);
+    None where none does."""
+    for template, pattern in _patterns():
+        found = pattern.fullmatch(text)
+        if found is not None:
+            return template, dict(found.groupdict())
+    return None
+
+
+@functools.lru_cache(maxsize=1)
+def _patterns() -> list[tuple[str, re.Pattern[str]]]:
+    """A regular expression per core template with fields, the longest literal text first
+    (a template of fields and a word or two would match almost anything: left out)."""
+    out = []
+    for template in _CORE_PT:
+        parts = list(string.Formatter().parse(template))
+        literal = "".join(p[0] for p in parts)
+        names = [p[1] for p in parts if p[1]]
+        if not names or len(literal.strip()) < 10 or any(not n.isidentifier() for n in names):
+            continue
+        regex, seen = "", set()
+        for text, name, _spec, conversion in parts:
+            regex += re.escape(text)
+            if not name:
+                continue
+            if name in seen:
+                regex += f"(?P={name})"
+            else:
+                group = f"(?P<{name}>.+?)"
+                regex += f"['\"]{group}['\"]" if conversion == "r" else group
+                seen.add(name)
+        out.append((len(literal), template, re.compile(regex, re.DOTALL)))
+    return [(t, p) for _n, t, p in sorted(out, key=lambda item: -item[0])]
 
 
 def has(lang: str, text: str) -> bool:

@@ -42,6 +42,7 @@ import numpy as np
 
 from clinic_app.domain.errors import InvalidInput
 from clinic_app.domain.patients import Role
+from clinic_app.domain.sentence import Sentence
 from clinic_app.domain.skeleton import PersonFrame, RoleCue, TrackRole
 from clinic_app.pose import role_evidence as rev
 from clinic_app.pose.tracking import torso_hsv
@@ -305,9 +306,10 @@ class RoleAssigner:
     def _posture_words(self, tid: int) -> str:
         shares = self._posture_shares(tid)
         if not shares:
-            return "posture not seen"
+            return Sentence("posture not seen")
         code = max(shares, key=lambda c: shares[c])
-        return f"{rev.POSTURE_NAMES[code]} {shares[code]:.0%} of the time"
+        return Sentence("{posture} {share:.0%} of the time", posture=rev.POSTURE_NAMES[code],
+                        share=shares[code])
 
     def _agreement(self, a: int, b: int) -> float:
         """Share of the frames both were seen in which a and b had the same posture."""
@@ -341,8 +343,9 @@ class RoleAssigner:
         conf = float(np.clip((1.0 - small / nxt) / (2 * (1.0 - p.child_size_ratio)), 0.0, 1.0))
         if conf < p.min_stature_confidence:
             return None  # not clearly smaller than the next person: another cue decides
-        reason = (f"smallest at the common floor: {small / top:.0%} of the largest "
-                  f"participant's upright size ({self._posture_words(child)})")
+        reason = Sentence("smallest at the common floor: {share:.0%} of the largest "
+                          "participant's upright size ({posture})", share=small / top,
+                          posture=self._posture_words(child))
         return child, conf, reason
 
     def _therapist_among(self, adults: list[int], child: int | None) -> tuple[int, float, str]:
@@ -358,10 +361,10 @@ class RoleAssigner:
         best = ranked[0]
         margin = score(best) - score(ranked[1]) if len(ranked) > 1 else 1.0
         conf = float(np.clip(0.5 + margin, 0.0, 1.0)) if len(ranked) > 1 else 0.8
-        reason = (f"the adult beside the child: same posture in "
-                  f"{self._agreement(best, child) if child is not None else 0.0:.0%} of shared "
-                  f"frames, feet in view {self._in_view(best):.0%}, "
-                  f"{self._posture_words(best)}")
+        reason = Sentence("the adult beside the child: same posture in {agreement:.0%} of "
+                          "shared frames, feet in view {in_view:.0%}, {posture}",
+                          agreement=self._agreement(best, child) if child is not None else 0.0,
+                          in_view=self._in_view(best), posture=self._posture_words(best))
         return best, conf, reason
 
     def geometry_scores(self, a: int, b: int) -> tuple[float, float, int] | None:
@@ -407,7 +410,8 @@ class RoleAssigner:
         for tid in self.evidence:
             if tid not in out and tid not in people:
                 out[tid] = RoleDecision(UNKNOWN_ROLE, RoleCue.SHORT.value, 0.0,
-                                        f"seen in only {self.evidence[tid].seen} frames")
+                                        Sentence("seen in only {frames} frames",
+                                                 frames=self.evidence[tid].seen))
         free = list(people)
         child_free = Role.CHILD.value not in taken
         therapist_free = (Role.THERAPIST.value not in taken
@@ -417,8 +421,9 @@ class RoleAssigner:
             frames, share = self.suit_evidence(suit)
             out[suit] = RoleDecision(Role.THERAPIST.value, RoleCue.SUIT.value,
                                      float(min(1.0, frames)),
-                                     f"suit colour on {share:.0%} of the torso, in "
-                                     f"{frames:.0%} of the frames")
+                                     Sentence("suit colour on {share:.0%} of the torso, in "
+                                              "{frames:.0%} of the frames", share=share,
+                                              frames=frames))
             free.remove(suit)
             therapist_free = False
         if child_free and free:
@@ -443,8 +448,9 @@ class RoleAssigner:
             conf = 1.0 - second / max(1, self.evidence[main].seen)
             cue = RoleCue.ONLY_PERSON if len(free) == 1 else RoleCue.REGISTERED
             out[main] = RoleDecision(Role.CHILD.value, cue.value, float(max(conf, 0.5)),
-                                     f"only the child is registered; seen in "
-                                     f"{self.evidence[main].seen} frames, the most")
+                                     Sentence("only the child is registered; seen in {frames} "
+                                              "frames, the most",
+                                              frames=self.evidence[main].seen))
             free.remove(main)
             child_free = False
         # Only skeletons read often enough (hips and shoulders seen) take part: a landmark fit
@@ -463,14 +469,16 @@ class RoleAssigner:
             cue = (RoleCue.SUIT if suit is not None else
                    RoleCue.MANUAL if taken else RoleCue.ONLY_PERSON)
             out[free[0]] = RoleDecision(left, cue.value, 0.5 if suit is None else out[suit][2],
-                                        "the one participant besides the suit" if suit is not None
-                                        else "the one participant left")
+                                        Sentence("the one participant besides the suit")
+                                        if suit is not None
+                                        else Sentence("the one participant left"))
             free = []
             child_free = therapist_free = False
         for tid in free:
             if not child_free:  # the session's roles are given: the rest are someone else
                 out[tid] = RoleDecision(OTHER_ROLE, rest_cue.value, 0.5,
-                                        f"another participant ({self._posture_words(tid)})")
+                                        Sentence("another participant ({posture})",
+                                                 posture=self._posture_words(tid)))
             else:
                 out[tid] = UNDECIDED
         return out
@@ -482,8 +490,9 @@ class RoleAssigner:
             return None
         a_child, a_therapist, n = scores
         conf = float(np.clip(abs(a_child - a_therapist) / (4 * p.geometry_margin_m), 0.0, 1.0))
-        why = (f"heights tried both ways on {n} frames: cost {min(a_child, a_therapist):.2f} m "
-               f"against {max(a_child, a_therapist):.2f} m")
+        why = Sentence("heights tried both ways on {frames} frames: cost {low:.2f} m against "
+                       "{high:.2f} m", frames=n, low=min(a_child, a_therapist),
+                       high=max(a_child, a_therapist))
         if a_child + p.geometry_margin_m <= a_therapist:
             child, therapist = a, b
         elif a_therapist + p.geometry_margin_m <= a_child:
