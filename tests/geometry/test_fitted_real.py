@@ -43,7 +43,7 @@ def test_fitted_pelvis_and_legs_beat_metric_height(figures, view):
 
 @pytest.mark.parametrize("view", ["cam01", "cam02"])
 def test_fitted_error_is_below_metric_heights_at_the_level_reached(figures, view):
-    """Levels reached (absolute, root-aligned): 0.121 / 0.111 m on cam01, 0.128 / 0.128 m on
+    """Levels reached (absolute, root-aligned): 0.121 / 0.111 m on cam01, 0.129 / 0.128 m on
     cam02 (held out), against metric-height's 0.143 / 0.151 m absolute."""
     placements = figures["views"][view]["placements"]
     fitted = placements["fitted"]
