@@ -17,12 +17,19 @@ HEAVY = ("torch", "open3d", "PySide6", "shiboken6", "cv2", "matplotlib", "report
 
 
 def test_import_linter_contracts_are_kept():
-    """The contracts in pyproject.toml (Qt only in gui, SQL only in persistence, ...)."""
-    from importlinter.cli import lint_imports
+    """The contracts in pyproject.toml (Qt only in gui, SQL only in persistence, ...).
 
-    code = lint_imports(config_filename=str(REPO_ROOT / "pyproject.toml"), no_cache=True,
-                        no_logo=True)
-    assert code == 0, "an import-linter contract is broken; run `lint-imports` to see which"
+    In a child process: import-linter configures logging with `logging.config.dictConfig`,
+    which disables every logger that exists already (disable_existing_loggers), so run in
+    the test process it silenced clinic_app's loggers for every later test (a caplog test
+    of a warning then saw nothing)."""
+    probe = ("from importlinter.cli import lint_imports\n"
+             f"raise SystemExit(lint_imports(config_filename={str(REPO_ROOT / 'pyproject.toml')!r}, "
+             "no_cache=True, no_logo=True))\n")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          cwd=REPO_ROOT, timeout=300)
+    assert done.returncode == 0, ("an import-linter contract is broken:\n"
+                                  + done.stdout[-3000:] + done.stderr[-2000:])
 
 
 def _modules_loaded_by(argv: list[str]) -> set[str]:
