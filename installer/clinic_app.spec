@@ -6,7 +6,8 @@
 #
 # What goes in: the application, the two BlazePose model files with their Apache-2.0 notice,
 # the Alembic migrations (persistence/migrate.py finds them beside the executable), matplotlib's
-# fonts (the PDFs use DejaVu Sans from it) and Qt's plugins. What stays out: packages the
+# fonts (the PDFs use DejaVu Sans from it, and so do the exported video's words, which Pillow
+# draws: PyInstaller's own PIL hook brings its font library) and Qt's plugins. What stays out: packages the
 # product never imports (open3d's web-visualiser stack, Jupyter, Tk, test suites).
 # ruff: noqa
 import sys
