@@ -133,6 +133,29 @@ def bhattacharyya(p: np.ndarray, q: np.ndarray) -> float:
     return float(math.sqrt(max(0.0, 1.0 - float(np.sum(np.sqrt(p * q))))))
 
 
+def _assign(cost: np.ndarray, max_cost: float) -> dict[int, int]:
+    """person index -> track index of the cheapest assignment, where leaving a person and a
+    track both unmatched costs `max_cost` (half each): a pair is matched only where that is
+    cheaper, and no pair is matched merely so that another pair can be.
+
+    A plain assignment matches as many pairs as it can: with a child, the child's track and a
+    stray skeleton beside the child, it gave the stray the child's track and the child a
+    stray's lost track (MMASD as), because two matched pairs beat one.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    n, t = cost.shape
+    big = 1e6
+    ext = np.full((n + t, t + n), big)
+    ext[:n, :t] = cost
+    ext[:n, t:][np.arange(n), np.arange(n)] = 0.5 * max_cost  # a person starts a track
+    ext[n:, :t][np.arange(t), np.arange(t)] = 0.5 * max_cost  # a track stays unmatched
+    ext[n:, t:] = 0.0
+    rows, cols = linear_sum_assignment(ext)
+    return {int(i): int(k) for i, k in zip(rows, cols, strict=True)
+            if i < n and k < t and cost[i, k] < big}
+
+
 @dataclass(frozen=True)
 class TrackerParams:
     """Weights and limits of the matching; times in seconds, distances in box sizes."""
@@ -254,7 +277,6 @@ class Tracker:
         Detections too weak to start a track and not matched to one are dropped from the
         returned list (they would be a one-frame ghost in the stored series).
         """
-        from scipy.optimize import linear_sum_assignment
 
         p = self.params
         self.tracks = [t for t in self.tracks
@@ -280,8 +302,7 @@ class Tracker:
                     c = self._cost(track, person, hists[i], frame_index, float(dists[i, k]))
                     if math.isfinite(c):
                         cost[i, k] = c
-            rows, cols = linear_sum_assignment(cost)
-            matched = {int(i): int(k) for i, k in zip(rows, cols, strict=True) if cost[i, k] < 1e6}
+            matched = _assign(cost, p.max_cost)
         kept: list[PersonFrame] = []
         for i, person in enumerate(people):
             if i in matched:

@@ -142,3 +142,18 @@ def test_a_swapped_body_keeps_its_track() -> None:
     other = _person(500, 100)
     tracker.update(10, [other, swapped])
     assert (swapped.track_id, other.track_id) == (0, 1)
+
+
+def test_a_pair_is_not_matched_only_so_that_another_pair_can_be() -> None:
+    """MMASD as: the child (cheap on the child's track, fair on a stray's lost track) and a
+    stray skeleton beside him (just acceptable on the child's track, on nothing else). Two
+    matched pairs (0.3 + 0.65) cost more than the child on his own track and the stray
+    starting its own (0.1 + half the limit each for a new and an unmatched track)."""
+    from clinic_app.pose.tracking import _assign
+
+    no = 1e6
+    cost = np.array([[0.1, 0.3], [0.65, no]])
+    assert _assign(cost, max_cost=0.7) == {0: 0}
+    # where both are clearly someone's, both are matched
+    assert _assign(np.array([[0.1, no], [no, 0.2]]), max_cost=0.7) == {0: 0, 1: 1}
+    assert _assign(np.zeros((0, 2)), max_cost=0.7) == {}
