@@ -126,3 +126,32 @@ def test_detector_input_maps_frame_pixels_exactly(window):
     # the square's centre is at index int(cx) - 0.5
     assert window.x0 + (u + 0.5) * step - 0.5 == pytest.approx(int(cx) - 0.5, abs=0.15 * step)
     assert window.y0 + (v + 0.5) * step - 0.5 == pytest.approx(int(cy) - 0.5, abs=0.15 * step)
+
+
+def test_an_enlarged_region_keeps_clear_of_the_other_people() -> None:
+    """A lost person's larger region grows up to the factor, but never over a neighbour's
+    centre (MMASD as: it slid onto the child beside the adult)."""
+    from clinic_app.pose.blazepose.roi import Region, enlarged_clear_of
+
+    lost = Region(100.0, 100.0, 100.0, 0.0)
+    alone = enlarged_clear_of(lost, 1.4, [Region(300.0, 100.0, 80.0, 0.0)])
+    assert alone is not None and alone.size == pytest.approx(140.0)
+    near = enlarged_clear_of(lost, 1.4, [Region(165.0, 120.0, 80.0, 0.0)])
+    assert near is not None and near.size == pytest.approx(130.0)  # its edge at x = 165
+    assert enlarged_clear_of(lost, 1.4, [Region(150.0, 100.0, 80.0, 0.0)]) is None
+    # turned by 45 degrees, the square's corner points at the neighbour: it reaches them sooner
+    turned = Region(100.0, 100.0, 100.0, math.pi / 4)
+    assert enlarged_clear_of(turned, 1.4, [Region(165.0, 100.0, 80.0, 0.0)]) is None
+
+
+def test_a_lost_person_is_looked_for_in_turn_in_their_region_a_larger_one_and_beside_it() -> None:
+    from clinic_app.pose.blazepose.finding import LOST_SHIFT, lost_variant
+    from clinic_app.pose.blazepose.roi import Region
+
+    last = Region(100.0, 80.0, 100.0, 0.0)
+    neighbour = Region(165.0, 80.0, 80.0, 0.0)
+    tried = [lost_variant(last, f, [neighbour]) for f in range(8)]
+    assert tried[0] == last and tried[4] == last
+    assert tried[1].size == pytest.approx(130.0)  # larger, up to the neighbour's centre
+    assert {round(r.cx - last.cx, 6) for r in tried[2:4]} == {100 * LOST_SHIFT, -100 * LOST_SHIFT}
+    assert all(r.cy == last.cy for r in tried)

@@ -2,10 +2,14 @@
 
 A person whose region lost them (they turned, bent, passed behind someone) is looked for at
 once where they were last seen, for `search_frames` frames: the landmark model on their last
-region, alternately enlarged by LOST_ENLARGE (they moved while unseen); found, they come back
-with their own region id. This costs one landmark run per lost person per frame and does not
-wait for the detector, which on small frames may never see them again (MMASD as: a clearly
-visible adult lost at mid-clip and never picked up by the detector).
+region, in turn enlarged by up to LOST_ENLARGE (they moved while unseen) but never over
+another followed person's centre (roi.enlarged_clear_of), and moved a little sideways
+(`lost_variant`); found, they come back with their own region id. Where someone was just
+seen, a pose flag of LOST_MIN_SCORE is enough to take them back, while no followed region
+holds that person (the `accept` test): a person half turned away scores 0.8-0.9 where
+furniture scores below 0.1 (MMASD as: the adult found again at 0.85 and, held to
+MIN_SEARCH_SCORE, never followed again). This costs one landmark run per lost person per
+frame and does not wait for the detector, which on small frames may never see them again.
 
 Where people are too small for the face-anchored detector (search.needs_body_search), the
 landmark model also sweeps a grid of body-sized regions (search.body_search_regions),
@@ -19,6 +23,7 @@ The state (the lost people and the grid position) is plain JSON for resuming a r
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -26,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from clinic_app.pose.blazepose.landmarks import LandmarkModel, LandmarkResult
-from clinic_app.pose.blazepose.roi import Region
+from clinic_app.pose.blazepose.roi import Region, enlarged_clear_of
 from clinic_app.pose.blazepose.search import (
     MIN_SEARCH_SCORE,
     SEARCH_REFINE_SCORE,
@@ -36,6 +41,10 @@ from clinic_app.pose.blazepose.search import (
 
 #: A lost person's last region is also tried this much larger (they moved while unseen).
 LOST_ENLARGE = 1.4
+#: The pose flag that takes a lost person back where they were last seen (see the docstring).
+LOST_MIN_SCORE = 0.7
+#: A lost person's region is also tried moved sideways by this share of its side.
+LOST_SHIFT = 0.1
 
 #: accept(result, min_pose_score): a plausible person that no followed region holds yet
 Accept = Callable[[LandmarkResult, float], bool]
@@ -48,6 +57,22 @@ class Lost:
     region_id: int
     region: Region
     until: int
+
+
+def lost_variant(region: Region, frame_index: int, others: list[Region]) -> Region:
+    """Which region a lost person is looked for in on this frame: in turn their last region,
+    that region enlarged (clear of the others followed), and moved sideways by LOST_SHIFT of
+    its side either way. The landmark model is sensitive to where the body sits in its crop:
+    on MMASD as, an adult half hidden by a table scored 0.01 on a region 8 px off his centre
+    and above 0.9 on regions on his labelled box."""
+    turn = frame_index % 4
+    if turn == 1:
+        return enlarged_clear_of(region, LOST_ENLARGE, others) or region
+    if turn in (2, 3):
+        step = (LOST_SHIFT if turn == 2 else -LOST_SHIFT) * region.size
+        return Region(region.cx + step * math.cos(region.rotation),
+                      region.cy + step * math.sin(region.rotation), region.size, region.rotation)
+    return region
 
 
 class Finder:
@@ -88,11 +113,13 @@ class Finder:
             return self.body_search
         return needs_body_search(width, height, self.min_person_fraction)
 
-    def find(self, frame_bgr: np.ndarray, frame_index: int, room: int,
-             accept: Accept) -> list[tuple[int | None, Region, LandmarkResult]]:
+    def find(self, frame_bgr: np.ndarray, frame_index: int, room: int, accept: Accept,
+             others: list[Region] | None = None,
+             ) -> list[tuple[int | None, Region, LandmarkResult]]:
         """People found in this frame: (the lost one's region id, or None for someone new,
         the region to follow, this frame's landmarks), at most `room` of them. `accept` is
-        asked after each person taken, so it sees them as followed."""
+        asked after each person taken, so it sees them as followed; `others`: the regions
+        followed now, which a lost person's enlarged region keeps clear of."""
         found: list[tuple[int | None, Region, LandmarkResult]] = []
         still: list[Lost] = []
         for lost in self.lost:
@@ -101,11 +128,9 @@ class Finder:
             if len(found) >= room:
                 still.append(lost)
                 continue
-            region = lost.region
-            if frame_index % 2:
-                region = Region(region.cx, region.cy, region.size * LOST_ENLARGE, region.rotation)
+            region = lost_variant(lost.region, frame_index, others or [])
             result = self._run(frame_bgr, region)
-            if accept(result, MIN_SEARCH_SCORE):
+            if accept(result, LOST_MIN_SCORE):
                 found.append((lost.region_id, region, result))
             else:
                 still.append(lost)

@@ -125,3 +125,23 @@ def box_iou(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     area_b = (b[:, 2] - b[:, 0]) * (b[:, 3] - b[:, 1])
     union = area_a[:, None] + area_b[None, :] - inter
     return np.where(union > 0, inter / np.maximum(union, 1e-12), 0.0)
+
+
+def enlarged_clear_of(region: Region, factor: float, others: list[Region]) -> Region | None:
+    """The region enlarged by up to `factor`, no more than keeps every other person's centre
+    (the hips their own regions are centred on) outside it; None where it cannot grow.
+
+    A person who slipped out of their region is looked for in a larger one; grown over a
+    neighbour's hips it finds the neighbour instead (MMASD as: the adult's larger region slid
+    onto the child beside him and the adult was never followed again).
+    """
+    half = 0.5 * region.size * factor
+    c, s = math.cos(region.rotation), math.sin(region.rotation)
+    for other in others:
+        dx, dy = other.cx - region.cx, other.cy - region.cy
+        # the other's centre in the square's own axes (Chebyshev distance from its centre)
+        u, v = c * dx + s * dy, -s * dx + c * dy
+        half = min(half, max(abs(u), abs(v)))
+    if half <= 0.5 * region.size * 1.05:
+        return None
+    return Region(region.cx, region.cy, 2.0 * half, region.rotation)
