@@ -142,3 +142,34 @@ def test_the_first_frame_is_swept_whole_and_everyone_in_view_is_found_at_once() 
             found |= {q.id for q in clip.people if match_strength(box, q.box_at(0)) > 0.0}
         assert {"child", adult} <= found, (name, found)
         est.close()
+
+
+def test_two_skeletons_agreeing_on_the_joints_both_see_are_one_person() -> None:
+    """MMASD sac: two regions on one seated woman read her hidden legs differently, so their
+    boxes overlap under DUPLICATE_BOX_IOU and most of the 33 joints disagree, but the joints
+    both see agree; a child in front of an adult overlaps as much and agrees on few joints."""
+    from clinic_app.pose.blazepose.duplicates import (
+        DUPLICATE_BOX_IOU,
+        SHARED_BOX_IOU,
+        box_iou,
+        confident_box,
+        is_duplicate,
+        joint_agreement,
+    )
+
+    kw = {"is_new": False, "same_person_distance": 0.1, "duplicate_fraction": 0.5}
+    woman = _result(_stick_figure(100, 30, 80))
+    woman.visibility[25:33] = 0.2  # the lower legs, hidden, are not seen
+    other_read = _stick_figure(100, 30, 80)
+    other_read[25:33] += (16.0, 0.0)  # the other region puts them out to one side, seen
+    other_read[13:23] += (4.0, 2.0)  # and the arms a little off
+    second = _result(other_read)
+    overlap = box_iou(confident_box(woman), confident_box(second))
+    assert SHARED_BOX_IOU <= overlap < DUPLICATE_BOX_IOU
+    assert joint_agreement(woman, second) >= 0.5
+    assert is_duplicate(second, woman, **kw)
+
+    adult, child = _result(_stick_figure(100, 10, 90)), _result(_stick_figure(108, 38, 62))
+    assert box_iou(confident_box(adult), confident_box(child)) >= SHARED_BOX_IOU
+    assert joint_agreement(adult, child) < 0.5
+    assert not is_duplicate(child, adult, **kw)

@@ -12,7 +12,14 @@ skeleton whose confident joints cover the same part of the image as an older one
 (box IoU >= DUPLICATE_BOX_IOU) is a duplicate too: one region drifting over two
 people seated side by side gives a skeleton mixing both, on top of each one's own
 (MMASD sac, as); a child behind an adult is smaller than the adult, so their boxes'
-IoU stays lower (multi_cam01, the man behind the woman: 0.37). A region started in this
+IoU stays lower (multi_cam01, the man behind the woman: 0.37). Two skeletons whose boxes
+overlap less (box IoU >= SHARED_BOX_IOU) are one person too where they agree on the joints
+both see (`joint_agreement`: at least `duplicate_fraction` of the joints confident in both, and
+MIN_SHARED_JOINTS of them, within SHARED_JOINT_DISTANCE of the larger body's size): two regions
+on one seated woman (MMASD sac) read her hidden legs differently, so all 33 joints do not
+agree, nor do the boxes, but the joints both see do; real people close together share few
+joints so placed (on the labelled clips and the Pose2Sim ones at most 0.44 of them where their
+boxes overlap that much). A region started in this
 frame whose joints lie on the people already followed, a few on one and the rest on another,
 is a duplicate too (`made_of_others`): a skeleton with its head on a child's chest and its
 limbs on the adult beside him (MMASD bs) is the two of them, not a third person.
@@ -29,6 +36,10 @@ from clinic_app.pose.blazepose.landmarks import LandmarkResult
 FLIP_INDEX = get_convention("blazepose33").mirror_permutation()
 #: Two skeletons over the same part of the image are one person (see the module docstring).
 DUPLICATE_BOX_IOU = 0.55
+#: Less overlap than that, and agreement on the joints both skeletons see (module docstring).
+SHARED_BOX_IOU = 0.3
+SHARED_JOINT_DISTANCE = 0.15
+MIN_SHARED_JOINTS = 8
 
 
 def is_duplicate(younger: LandmarkResult, older: LandmarkResult, *, is_new: bool,
@@ -41,12 +52,32 @@ def is_duplicate(younger: LandmarkResult, older: LandmarkResult, *, is_new: bool
     mirrored = np.linalg.norm(ki - kj[FLIP_INDEX], axis=-1)
     if (np.minimum(same, mirrored) < radius).mean() >= duplicate_fraction:
         return True
-    if box_iou(confident_box(younger), confident_box(older)) >= DUPLICATE_BOX_IOU:
+    overlap = box_iou(confident_box(younger), confident_box(older))
+    if overlap >= DUPLICATE_BOX_IOU:
+        return True
+    if overlap >= SHARED_BOX_IOU and joint_agreement(younger, older) >= duplicate_fraction:
         return True
     if not is_new:
         return False
     gaps = np.linalg.norm(ki[:, None, :] - kj[None, :, :], axis=-1).min(axis=1)
     return bool((gaps < radius).mean() >= duplicate_fraction) or part_of(ki, kj)
+
+
+def joint_agreement(a: LandmarkResult, b: LandmarkResult) -> float:
+    """Share (0..1) of the joints confident in both skeletons that lie within
+    SHARED_JOINT_DISTANCE x the larger confident extent of each other (left and right may be
+    swapped); 0 where fewer than MIN_SHARED_JOINTS are confident in both."""
+    ok_a = a.visibility * a.presence >= 0.5
+    ok_b = b.visibility * b.presence >= 0.5
+    both = ok_a & ok_b
+    if both.sum() < MIN_SHARED_JOINTS:
+        return 0.0
+    ka, kb = a.keypoints_2d, b.keypoints_2d
+    size = max(float(np.ptp(confident_box(a).reshape(2, 2), axis=0).max()),
+               float(np.ptp(confident_box(b).reshape(2, 2), axis=0).max()))
+    gap = np.minimum(np.linalg.norm(ka - kb, axis=-1),
+                     np.linalg.norm(ka - kb[FLIP_INDEX], axis=-1))
+    return float((gap[both] < SHARED_JOINT_DISTANCE * size).mean())
 
 
 def confident_box(result: LandmarkResult) -> np.ndarray:
