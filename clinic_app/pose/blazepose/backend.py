@@ -7,8 +7,8 @@ Per frame:
     `tile_interval` frames have passed (each tile costs one detector run, so they come less
     often). Each detection that no followed region already covers starts a new region;
 (1b) a person lost in the last `search_frames` frames is looked for at once where they were
-    last seen (the landmark model on their last region, alternately enlarged), and comes back
-    with their own region id;
+    last seen (the landmark model on their last region, in turn enlarged and moved), and
+    comes back with their own region id (finding.py);
 (1c) where people are too small for the face-anchored detector (clinic_app.pose.blazepose.
     search: the frame's size and the smallest person expected), the landmark model also
     sweeps a grid of body-sized regions, all of them on frame 0 and `search_per_frame` of
@@ -16,11 +16,18 @@ Per frame:
     followed covers starts a new region;
 (2) the landmark model runs on every region; a region whose pose flag falls below
     `min_pose_score`, or whose skeleton is not plausible as a person (search.plausible), is
-    dropped (and a search starts), the others move to the region their own landmarks 33-34
-    predict (mediapipe's tracking loop);
-(3) a younger region whose skeleton lies on an older one's, or a region new in this frame
-    whose skeleton lies on several older ones', is dropped (one person, two regions; the
-    older keeps its id);
+    tried once more in a larger region and, where that finds nobody or a neighbour, on its
+    anchor (step 3), then dropped (and a search starts); the others move to the
+    region their own landmarks 33-34 predict (mediapipe's tracking loop); a region larger
+    than MAX_REGION_FACTOR x the frame's long side holds no one person;
+(3) of two regions on one person, the one that stayed with its person keeps them: a region
+    new or taken back in this frame gives way to an established one, and of two established
+    ones the one that drifted further from where its person was last clearly seen (its
+    anchor: an upright square on the skeleton of the last frame with a pose flag of
+    search.MIN_SEARCH_SCORE, ANCHOR_SCALE x its confident joints' extent) has slid
+    onto someone else's body and gives way; that region's own person is then lost at its
+    anchor and looked for there (1b), unless the region kept is centred there. A region new
+    in this frame whose skeleton lies on several older ones' is dropped too (duplicates.py);
 (4) each person's weak-perspective camera is fitted from the 2D and 3D joints.
 
 The followed regions and the schedule counters are the whole state: get_state() writes them
@@ -35,6 +42,7 @@ while it is followed, not a track id); segmentation only with with_segmentation=
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,6 +56,7 @@ from clinic_app.geometry.weak_perspective import fit_weak_perspective
 from clinic_app.pose.blazepose.detector import Detection, PoseDetector, Window
 from clinic_app.pose.blazepose.duplicates import (  # noqa: F401
     FLIP_INDEX,
+    confident_box,
     is_duplicate,
     made_of_others,
 )
@@ -58,20 +67,29 @@ from clinic_app.pose.blazepose.landmarks import (
     segmentation_to_frame,
 )
 from clinic_app.pose.blazepose.roi import Region, region_from_keypoints
-from clinic_app.pose.blazepose.search import MIN_PERSON_FRACTION, plausible
+from clinic_app.pose.blazepose.search import MIN_PERSON_FRACTION, MIN_SEARCH_SCORE, plausible
 from clinic_app.pose.blazepose.tiling import TILE_FRACTION, TILE_OVERLAP, detection_windows
 from clinic_app.pose.models import WHEEL_VERSION, verify_model_files
 
-STATE_VERSION = 2
+STATE_VERSION = 3
 #: The people limit: a group of ten (a class, a family with helpers) is followed whole.
 DEFAULT_MAX_PEOPLE = 10
 #: A region that lost its person is tried once more this much larger, in the same frame.
 LOST_ENLARGE = 1.4
 
-#: A region smaller than this (px) holds no usable person; one larger than this many frame
-#: sides has lost its person (both only guard against degenerate landmark output).
+#: A region smaller than this (px) holds no usable person. One larger than this many times
+#: the frame's long side holds a skeleton stretched over several people: on the labelled
+#: clips every region on one person, near or far, seated or standing, was at most 0.94 of
+#: the long side, while skeletons spread over two or three people seated side by side
+#: (MMASD sac) came with regions of 1.0-2.0 of it.
 MIN_REGION_PX = 8.0
-MAX_REGION_FACTOR = 4.0
+MAX_REGION_FACTOR = 1.1
+#: The side of a person's anchor region (see the module docstring) over their skeleton's extent:
+#: an upright square on the body the model saw, not the region its landmarks 33-34 predict,
+#: which for an adult whose legs are hidden behind a table lies off the body; the landmark
+#: model found such people from upright squares of 1-1.8 x their height
+#: (clinic_app.benchmarks.misses).
+ANCHOR_SCALE = 1.4
 
 
 
@@ -79,6 +97,26 @@ MAX_REGION_FACTOR = 4.0
 class _Followed:
     region_id: int
     region: Region
+    #: where the person was last clearly seen (see the module docstring, step 3)
+    anchor: Region | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"id": self.region_id, **self.region.to_dict(),
+                "anchor": None if self.anchor is None else self.anchor.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> _Followed:
+        anchor = d.get("anchor")
+        return cls(int(d["id"]), Region.from_dict(d),
+                   None if anchor is None else Region.from_dict(anchor))
+
+    def drift(self, result: LandmarkResult) -> float:
+        """How far the skeleton's region lies from the anchor, in anchor sides (0 without one)."""
+        if self.anchor is None:
+            return 0.0
+        nxt = result.next_region
+        return float(np.hypot(nxt.cx - self.anchor.cx, nxt.cy - self.anchor.cy)
+                     / max(1.0, self.anchor.size))
 
 
 class BlazePoseEstimator:
@@ -209,7 +247,7 @@ class BlazePoseEstimator:
     def get_state(self) -> dict[str, Any]:
         return {
             "version": STATE_VERSION,
-            "regions": [{"id": f.region_id, **f.region.to_dict()} for f in self._followed],
+            "regions": [f.to_dict() for f in self._followed],
             "next_id": self._next_id,
             "last_full": self._last_full,
             "last_tiles": self._last_tiles,
@@ -224,7 +262,7 @@ class BlazePoseEstimator:
                 "The saved pose-tracking state comes from another version of the BlazePose "
                 "backend; process the recording again from the start."
             )
-        self._followed = [_Followed(int(r["id"]), Region.from_dict(r)) for r in state["regions"]]
+        self._followed = [_Followed.from_dict(r) for r in state["regions"]]
         self._next_id = int(state["next_id"])
         self._last_full = None if state["last_full"] is None else int(state["last_full"])
         self._last_tiles = None if state["last_tiles"] is None else int(state["last_tiles"])
@@ -287,12 +325,14 @@ class BlazePoseEstimator:
             self._followed.append(_Followed(self._next_id, region))
             self._next_id += 1
 
-    def _covered(self, region: Region) -> bool:
-        """Whether a followed region is already centred on this region's person (see _add_new)."""
-        if not self._followed:
+    def _covered(self, region: Region, others: list[Region] | None = None) -> bool:
+        """Whether a followed region (or one of `others`) is already centred on this region's
+        person (see _add_new)."""
+        regions = [f.region for f in self._followed] if others is None else others
+        if not regions:
             return False
-        centres = np.array([[f.region.cx, f.region.cy] for f in self._followed])
-        sizes = np.array([f.region.size for f in self._followed])
+        centres = np.array([[r.cx, r.cy] for r in regions])
+        sizes = np.array([r.size for r in regions])
         dist = np.hypot(*(centres - [region.cx, region.cy]).T)
         return bool((dist < self.same_person_distance * np.minimum(sizes, region.size)).any())
 
@@ -336,10 +376,14 @@ class BlazePoseEstimator:
         ready: dict[int, LandmarkResult] = {}  # this frame's landmarks, already computed
         room = self.max_people - len(self._followed)
         runs = self.finder.runs
+        fresh: set[int] = set()  # lost people taken back in this frame
         for rid, region, result in self.finder.find(
             frame_bgr, frame_index, room,
             lambda r, score: self._accept(r, width, height, score),
+            [f.region for f in self._followed],
         ):
+            if rid is not None:
+                fresh.add(rid)
             self._take(rid, region, result, ready)
         self.counts["landmark_runs"] += self.finder.runs - runs
         t1 = time.perf_counter()
@@ -357,13 +401,7 @@ class BlazePoseEstimator:
             established = followed.region_id < first_new
             if (not self._person_found(result, width, height, self.min_pose_score, established)
                     and established):
-                # Someone followed until now slipped out of their region: look once more, in
-                # a larger region around it, before calling them lost.
-                wider = Region(followed.region.cx, followed.region.cy,
-                               followed.region.size * LOST_ENLARGE, followed.region.rotation)
-                result = self.landmarks.run(frame_bgr, wider,
-                                            with_segmentation=self.with_segmentation)
-                self.counts["landmark_runs"] += 1
+                result = self._retry(frame_bgr, followed, width, height)
             if not self._person_found(result, width, height, self.min_pose_score, established):
                 # Someone followed until now is lost: look again next frame, where they were
                 # last seen first. A detection that the landmark model rejects at once was a
@@ -375,9 +413,11 @@ class BlazePoseEstimator:
                 continue
             results.append((followed, result))
         t2 = time.perf_counter()
-        people = self._merge_duplicates(results, first_new)
+        people = self._merge_duplicates(results, first_new, fresh, frame_index)
         for followed, result in people:
-            kept.append(_Followed(followed.region_id, result.next_region))
+            clear = result.pose_score >= MIN_SEARCH_SCORE or followed.anchor is None
+            kept.append(_Followed(followed.region_id, result.next_region,
+                                  upright_around(result) if clear else followed.anchor))
         self._followed = kept
         out = [self._person(f.region_id, r) for f, r in people]
         if self.with_segmentation:
@@ -391,17 +431,49 @@ class BlazePoseEstimator:
         self.timings["postprocess"] += time.perf_counter() - t2
         return out
 
+    def _retry(self, frame_bgr: np.ndarray, followed: _Followed,
+               width: int, height: int) -> LandmarkResult:
+        """Someone followed until now slipped out of their region: look once more in a larger
+        region around it, and, where that finds nobody or a neighbour (a skeleton nearer
+        another followed region's centre than its own region's: the larger region took in the
+        neighbour, MMASD as), on their anchor, where they were last clearly seen, before
+        calling them lost."""
+        others = [f.region for f in self._followed if f is not followed]
+        wider = Region(followed.region.cx, followed.region.cy,
+                       followed.region.size * LOST_ENLARGE, followed.region.rotation)
+        result = self.landmarks.run(frame_bgr, wider, with_segmentation=self.with_segmentation)
+        self.counts["landmark_runs"] += 1
+        if (self._person_found(result, width, height, self.min_pose_score, True)
+                and not _nearer_another(result.next_region, followed.region, others)):
+            return result
+        anchor = followed.anchor
+        if anchor is None or anchor == followed.region:
+            return result
+        self.counts["landmark_runs"] += 1
+        return self.landmarks.run(frame_bgr, anchor, with_segmentation=self.with_segmentation)
+
     def _merge_duplicates(
-        self, results: list[tuple[_Followed, LandmarkResult]], first_new: int
+        self, results: list[tuple[_Followed, LandmarkResult]], first_new: int,
+        fresh: set[int] | None = None, frame_index: int = 0,
     ) -> list[tuple[_Followed, LandmarkResult]]:
-        """Drop a younger region whose skeleton lies on an older one's (one person, two regions;
-        the rules in clinic_app.pose.blazepose.duplicates)."""
+        """Of two regions whose skeletons lie on one person keep the one that stayed with its
+        person (module docstring, step 3; the rules in clinic_app.pose.blazepose.duplicates);
+        `fresh`: the region ids of lost people taken back in this frame."""
         if len(results) < 2:
             return results
-        order = sorted(range(len(results)), key=lambda i: results[i][0].region_id)
+        fresh = fresh or set()
+
+        def new(i: int) -> bool:
+            rid = results[i][0].region_id
+            return rid >= first_new or rid in fresh
+
+        order = sorted(range(len(results)), key=lambda i: (
+            new(i), 0.0 if new(i) else results[i][0].drift(results[i][1]),
+            results[i][0].region_id))
         keep: list[int] = []
+        dropped: list[int] = []
         for i in order:
-            is_new = results[i][0].region_id >= first_new
+            is_new = new(i)
             if not any(
                 is_duplicate(results[i][1], results[j][1], is_new=is_new,
                              same_person_distance=self.same_person_distance,
@@ -412,7 +484,16 @@ class BlazePoseEstimator:
                     same_person_distance=self.same_person_distance,
                     duplicate_fraction=self.duplicate_fraction)):
                 keep.append(i)
-        return [results[i] for i in keep]
+            elif not is_new:
+                dropped.append(i)
+        kept_regions = [results[j][1].next_region for j in keep]
+        for i in dropped:
+            # An established region that slid onto someone else's body: its own person is
+            # looked for where they were last clearly seen.
+            anchor = results[i][0].anchor
+            if anchor is not None and not self._covered(anchor, kept_regions):
+                self.finder.lose(results[i][0].region_id, anchor, frame_index)
+        return [results[i] for i in sorted(keep, key=lambda i: results[i][0].region_id)]
 
     @staticmethod
     def _person(region_id: int, result: LandmarkResult) -> PersonFrame:
@@ -433,6 +514,20 @@ class BlazePoseEstimator:
     def close(self) -> None:
         self.detector.close()
         self.landmarks.close()
+
+
+def _nearer_another(found: Region, own: Region, others: list[Region]) -> bool:
+    """Whether `found`'s centre lies nearer one of `others`' centres than `own`'s."""
+    mine = math.hypot(found.cx - own.cx, found.cy - own.cy)
+    return any(math.hypot(found.cx - o.cx, found.cy - o.cy) < mine for o in others)
+
+
+def upright_around(result: LandmarkResult) -> Region:
+    """An upright square of ANCHOR_SCALE x the extent of the skeleton's confident joints,
+    on their centre (frame px)."""
+    box = confident_box(result)
+    side = ANCHOR_SCALE * max(1.0, float(np.max(box[2:] - box[:2])))
+    return Region(float(box[0] + box[2]) / 2, float(box[1] + box[3]) / 2, side, 0.0)
 
 
 def _extent(points: np.ndarray) -> np.ndarray:
