@@ -19,20 +19,25 @@ pytestmark = pytest.mark.slow
 
 #: clip -> (child found at least, therapist found at least, phantom tracks at most,
 #: duplicate person-frames at most). Measured (`clinic-app bench children`): as 100 % /
-#: 66.1 % / 0 / 0 (the therapist's legs are behind the table and the robot); bs 100 / 100 /
-#: 0 / 0; ce 36.8 % / - / 0 / 0 (the child, partly hidden by the kneeling adult, is found
-#: from the first frame's whole sweep and then lost); mfs 100 / 100 / 0 / 0; ms 98.9 / 100 /
-#: 0 / 0; sac 98.0 / 77.5 / 0 / 17 (three people seated side by side); sq 100 / 100 / 0 / 0.
-#: The adult kneeling in the foreground of ce is labelled partial (not scored as found).
+#: 86.8 % / 0 / 5 (the therapist's legs are behind the table and the robot; a skeleton with
+#: his head and the child's legs is found twice on the child); bs 100 / 100 / 0 / 0; ce
+#: 64.5 % / - / 0 / 1 (the child, partly hidden by the kneeling adult); mfs 100 / 100 / 0 / 0;
+#: ms 98.9 / 100 / 0 / 0; sac 100 / 82.1 / 0 / 1 (three people seated side by side; the left
+#: woman, in dark clothes, is not seen by the landmark model in 11 of the frames she is
+#: missed); sq 100 / 100 / 0 / 0. The adult kneeling in the foreground of ce is labelled
+#: partial (not scored as found).
 LEVELS: dict[str, tuple[float, float | None, int, int]] = {
-    "as": (0.97, 0.62, 0, 2),
+    "as": (0.97, 0.84, 0, 7),
     "bs": (0.97, 0.97, 0, 2),
-    "ce": (0.30, None, 0, 2),
+    "ce": (0.60, None, 0, 3),
     "mfs": (0.97, 0.97, 0, 2),
     "ms": (0.95, 0.97, 0, 2),
-    "sac": (0.95, 0.73, 0, 22),
+    "sac": (0.97, 0.80, 0, 3),
     "sq": (0.97, 0.97, 0, 2),
 }
+#: Over the seven clips (measured: therapist 93.9 %, 7 duplicate person-frames).
+THERAPIST_TOTAL = 0.93
+DUPLICATES_TOTAL = 9
 #: Clips whose roles the run gets right before anyone confirms them (measured: all but ce,
 #: where neither the child nor the kneeling adult is found).
 ROLES_RIGHT = {"as", "bs", "mfs", "ms", "sac", "sq"}
@@ -63,7 +68,22 @@ def test_child_and_therapist_found_at_the_measured_levels(scores, name) -> None:
 
 def test_the_child_is_found_in_90_percent_of_the_frames_in_six_of_seven_clips(scores) -> None:
     reached = [n for n in LEVELS if (scores[n].share(clip_by_name(n), "child") or 0) >= 0.9]
-    assert len(reached) >= 6, reached  # measured: all but ce (36.8 %)
+    assert len(reached) >= 6, reached  # measured: all but ce (64.5 %)
+
+
+def test_the_therapist_is_found_and_nobody_found_twice_over_the_seven_clips(scores) -> None:
+    """A person lost by their region is looked for where they were last clearly seen and taken
+    back at a lower pose flag; a region that slid onto a neighbour gives way; two skeletons
+    agreeing on the joints both see are one person."""
+    found = visible = 0
+    for name in LEVELS:
+        clip = clip_by_name(name)
+        ids = [p.id for p in clip.with_role("therapist") if not p.partial]
+        found += sum(scores[name].found[i] for i in ids)
+        visible += sum(scores[name].visible[i] for i in ids)
+    assert found / visible >= THERAPIST_TOTAL, f"therapist found in {found / visible:.1%}"
+    duplicates = sum(scores[n].duplicate_frames for n in LEVELS)
+    assert duplicates <= DUPLICATES_TOTAL, duplicates
 
 
 @pytest.mark.parametrize("name", list(LEVELS))
@@ -76,11 +96,11 @@ def test_no_phantom_and_few_duplicates(scores, name) -> None:
 
 def test_phantom_free_and_duplicate_free_where_measured_so(scores) -> None:
     """The robot, furniture and screens give no track of half a second in any of the seven
-    clips, and in six of them nobody is found twice (sac: three people seated side by side)."""
+    clips, and in four of them nobody is found twice (as, ce, sac: a few frames each)."""
     phantom_free = [n for n in LEVELS if not scores[n].phantom_tracks]
     assert len(phantom_free) == 7, phantom_free
     duplicate_free = {n for n in LEVELS if scores[n].duplicate_frames == 0}
-    assert {"as", "bs", "ce", "mfs", "ms", "sq"} <= duplicate_free, duplicate_free
+    assert {"bs", "mfs", "ms", "sq"} <= duplicate_free, duplicate_free
 
 
 def test_roles_are_right_before_confirmation_in_six_of_the_seven_clips(scores) -> None:
