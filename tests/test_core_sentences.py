@@ -144,3 +144,32 @@ def test_a_reason_kept_as_text_in_the_database_is_read_back_and_translated():
     finally:
         i18n.set_language("en")
     assert i18n.core_message(stored) == stored
+
+
+def test_a_list_of_sentences_kept_as_text_is_read_back_part_by_part():
+    """domain.sentence.joined's "; " list: each part is read back on its own (a part whose
+    template ends in a field does not swallow the next), and a template that itself holds
+    "; " stays whole."""
+    from clinic_app.domain.sentence import joined
+
+    parts = [Sentence("{name} is missing from {folder} (obtain it from {where})",
+                      name="a.npy", folder="/m", where=Sentence(
+                          "the CRMH authors' repository ({url}, README: the data folder and the "
+                          "pretrained model)", url="x")),
+             Sentence("{name} cannot be used ({state}): {detail}", name="b.pt",
+                      state="wrong checksum", detail=Sentence(
+                          "its sha256 {actual}... is not the {expected}... it had when it was "
+                          "chosen (replaced or damaged since); choose it again if the new file "
+                          "is the right one", actual="0123", expected="4567"))]
+    listed = joined(parts)
+    assert listed == "; ".join(parts) and joined([]) == ""
+    template, fields = language.parse(str(listed))
+    assert template == "{first}; {rest}" and fields["first"] == parts[0]
+    assert language.translate("pt", str(listed), stored=True) == language.translate("pt", listed)
+    assert language.translate("pt", listed) == (
+        "a.npy não está em /m (onde o obter: o repositório dos autores do CRMH (x, README: a "
+        "pasta data e o modelo pré-treinado)); b.pt não pode ser usado (soma de verificação "
+        "errada): o seu sha256 0123... não é o 4567... que tinha quando foi escolhido "
+        "(substituído ou danificado desde então); escolha-o novamente se o novo ficheiro "
+        "estiver correto")
+    assert language.parse(str(parts[1].fields["detail"]))[0].startswith("its sha256")

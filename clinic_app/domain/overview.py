@@ -37,6 +37,8 @@ class RecordingName:
     #: the latest run's status (None: never processed) and its id
     latest_status: str | None = None
     latest_run_id: int | None = None
+    #: why the latest run failed, as the run keeps it (a core sentence's English text)
+    latest_error: str | None = None
 
     def text(self) -> str:
         """'C017 · 2026-03-02 · imitation game · clip_a.mp4' (the activity where noted)."""

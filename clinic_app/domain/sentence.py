@@ -10,6 +10,7 @@ their sentences this way.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 
@@ -39,3 +40,15 @@ def template_of(text: str) -> tuple[str, dict[str, object]]:
     if isinstance(text, Sentence):
         return text.template, text.fields
     return str(text), {}
+
+
+def joined(parts: Iterable[str]) -> str:
+    """`parts` joined by "; " as one sentence whose fields are the parts (each translated on
+    its own where it is shown): a list such as one sentence per model file that is wrong."""
+    items = list(parts)
+    if not items:
+        return ""
+    out = items[-1]
+    for part in reversed(items[:-1]):
+        out = Sentence("{first}; {rest}", first=part, rest=out)
+    return out

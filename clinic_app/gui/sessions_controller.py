@@ -84,6 +84,7 @@ class SessionsController(QObject):
         v.review_button.clicked.connect(self._review_selected)
         v.camera_button.clicked.connect(self.open_set_camera_dialog)
         v.recordings.doubleClicked.connect(lambda _i: self._review_selected())
+        v.recordings.itemSelectionChanged.connect(self._show_failure)
 
     # --- children and sessions --------------------------------------------------------------
     def refresh(self) -> None:
@@ -240,7 +241,7 @@ class SessionsController(QObject):
 
     def _fill_recordings(self) -> None:
         """File, length, size and state in words; the ids and the full path in the tooltip."""
-        from clinic_app.gui.words import recording_details, state_text
+        from clinic_app.gui.words import failure_text, recording_details, state_text
 
         v = self.view
         s = self.selected_session()
@@ -253,6 +254,8 @@ class SessionsController(QObject):
             cells = (Path(r.file_path).name, clock_text(r.duration_s), number(r.fps, 1),
                      f"{r.width}\u00d7{r.height}", state_text(name.latest_status) if name else "")
             tip = r.file_path + (f"\n{recording_details(name)}" if name else "")
+            if failure_text(name):
+                tip += "\n" + failure_text(name)
             for col, text in enumerate(cells):
                 item = QTableWidgetItem(text)
                 item.setToolTip(tip)
@@ -261,9 +264,19 @@ class SessionsController(QObject):
         if self._recordings:
             ids = [r.id for r in self._recordings]
             v.recordings.selectRow(ids.index(keep.id) if keep is not None and keep.id in ids else 0)
+        self._show_failure()
 
     def recordings(self) -> list[SessionRecording]:
         return list(self._recordings)
+
+    def _show_failure(self) -> None:
+        """Why the selected recording's latest run failed, under the table (hidden otherwise)."""
+        from clinic_app.gui.words import failure_text
+
+        r = self.selected_recording()
+        text = failure_text(self._page_names.get(stored_id(r.id, "recording"))) if r else ""
+        self.view.failure.setText(text)
+        self.view.failure.setVisible(bool(text))
 
     def selected_recording(self) -> SessionRecording | None:
         row = self.view.recordings.currentRow()

@@ -144,7 +144,7 @@ class SettingsController(QObject):
                     continue
                 words = f"{known(state.state)}: {state.path}"
                 if state.state == "missing":
-                    where = core_message(state.where)  # English prose: left out elsewhere
+                    where = core_message(state.where)  # a core sentence (crmh.files.WHERE)
                     words += (tr(" (obtain it from {where})", where=where) if where else
                               tr(" (`clinic-app models check` says where to obtain it)"))
                 elif not state.usable and core_message(state.detail):

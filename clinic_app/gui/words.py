@@ -35,6 +35,21 @@ def state_text(status: str | None) -> str:
         else str(status)
 
 
+def failure_text(name: RecordingName | None) -> str:
+    """Why the latest run failed, in the current language ("" where it did not fail). The run
+    keeps the core's sentence as its English text; it is read back into its template here
+    (gui.i18n.core_message), as a person's role reason is."""
+    from clinic_app.gui.i18n import core_message
+
+    if name is None or name.latest_status != "failed" or not name.latest_error:
+        return ""
+    reason = core_message(name.latest_error)
+    if not reason:  # a text that is no core sentence (none is known): shown as it was kept
+        return tr("Processing failed (as recorded, in English): {reason}",
+                  reason=name.latest_error)
+    return tr("Processing failed: {reason}", reason=reason)
+
+
 def recording_text(name: RecordingName) -> str:
     """'C017 · 02/03/2026 · imitation game · clip_a.mp4' (the activity where noted)."""
     parts = [name.child_code, date_text(name.session_date)]

@@ -82,10 +82,33 @@ def translate(lang: str, text: str, /, *, stored: bool = False, **fields: object
 _DECIMAL = re.compile(r"-?\d+\.\d+")
 
 
+#: domain.sentence.joined's template: a list of sentences, read back part by part
+_JOINED, _SEPARATOR = "{first}; {rest}", "; "
+
+
 def parse(text: str) -> tuple[str, dict[str, object]] | None:
-    """The English template and fields of `text`, a core sentence kept as plain text: the most
-    specific of the catalogue's core templates that the whole text matches (fields as text);
-    None where none does."""
+    """The English template and fields of `text`, a core sentence kept as plain text: a list
+    of known sentences joined by "; " (domain.sentence.joined: the first split whose parts
+    are each a known sentence), else the most specific of the catalogue's core templates that
+    the whole text matches (fields as text); None where none does.
+
+    The list comes first because a template that ends in a field (a file "is missing from
+    {folder} (obtain it from {where})") would otherwise swallow the sentences after it."""
+    start = text.find(_SEPARATOR)
+    while start > 0:
+        first, rest = text[:start], text[start + len(_SEPARATOR):]
+        if _known(first) and _known(rest):
+            return _JOINED, {"first": first, "rest": rest}
+        start = text.find(_SEPARATOR, start + 1)
+    return _whole(text)
+
+
+def _known(text: str) -> bool:
+    """Whether `text` is a core sentence: a template without fields, or one read back."""
+    return text in _CORE_PT or parse(text) is not None
+
+
+def _whole(text: str) -> tuple[str, dict[str, object]] | None:
     for template, pattern in _patterns():
         found = pattern.fullmatch(text)
         if found is not None:

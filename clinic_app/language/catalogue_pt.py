@@ -635,7 +635,10 @@ PT: dict[str, str] = {
     "{backend} model files": "Ficheiros do modelo {backend}",
     "not needed: the files found beside it stand for it":
         "não é preciso: os ficheiros encontrados ao lado fazem as suas vezes",
-    " (obtain it from {where})": " (obtenha-o em {where})",
+    " (obtain it from {where})": " (onde o obter: {where})",
+    "Processing failed: {reason}": "O processamento falhou: {reason}",
+    "Processing failed (as recorded, in English): {reason}":
+        "O processamento falhou (tal como registado, em inglês): {reason}",
     "The file to use as {file}": "O ficheiro a usar como {file}",
     "All files (*)": "Todos os ficheiros (*)",
     "found": "encontrado",

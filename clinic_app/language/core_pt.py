@@ -13,6 +13,9 @@ PT: dict[str, str] = {
     # --- domain/camera_kinds.py ------------------------------------------------------------------
     'Unknown camera kind {name!r}; choose one of {camera_kinds}.':
         'Tipo de câmara desconhecido {name!r}; escolha um de {camera_kinds}.',
+    # --- domain/sentence.py ----------------------------------------------------------------------
+    '{first}; {rest}':
+        '{first}; {rest}',
     # --- domain/ids.py ---------------------------------------------------------------------------
     'This {what} has not been saved yet.':
         'Este registo ({what}) ainda não foi guardado.',
@@ -470,6 +473,24 @@ PT: dict[str, str] = {
         '{path_name} contém o corpo, mas não os regressores nem os parâmetros médios do CRMH; crie-o novamente com `clinic-app models convert-smpl` e os quatro ficheiros.',
     'The CRMH backend cannot start: {states}. Choose the files in Settings (or put them in the model folder) and check them with `clinic-app models check --backend crmh`.':
         'O modelo CRMH não pode arrancar: {states}. Escolha os ficheiros nas Definições (ou coloque-os na pasta dos modelos) e verifique-os com `clinic-app models check --backend crmh`.',
+    "the CRMH authors' repository ({url}, README: the data folder and the pretrained model)":
+        'o repositório dos autores do CRMH ({url}, README: a pasta data e o modelo pré-treinado)',
+    'the pretrained CRMH model from {source}, renamed {name}':
+        'o modelo CRMH pré-treinado, com o nome {name} (fonte: {source})',
+    'made by `clinic-app models convert-smpl` from {pkl} and the three files below':
+        'criado por `clinic-app models convert-smpl` a partir de {pkl} e dos três ficheiros abaixo',
+    "the neutral SMPL model from {url} (or SMPLify's {name}), renamed {name}":
+        'o modelo SMPL neutro de {url} (ou o {name} do SMPLify), com o nome {name}',
+    'it cannot be read ({reason})':
+        'não pode ser lido ({reason})',
+    'its sha256 {actual}... is not the {expected}... it had when it was chosen (replaced or damaged since); choose it again if the new file is the right one':
+        'o seu sha256 {actual}... não é o {expected}... que tinha quando foi escolhido (substituído ou danificado desde então); escolha-o novamente se o novo ficheiro estiver correto',
+    '{name} is missing at {path} (obtain it from {where})':
+        '{name} não existe em {path} (onde o obter: {where})',
+    '{name} is missing from {folder} (obtain it from {where})':
+        '{name} não está em {folder} (onde o obter: {where})',
+    '{name} cannot be used ({state}): {detail}':
+        '{name} não pode ser usado ({state}): {detail}',
     # --- pose/crmh/network.py --------------------------------------------------------------------
     '{source} is not a CRMH checkpoint: it holds no state_dict of tensors. Use the checkpoint the CRMH authors publish.':
         '{source} não é um checkpoint do CRMH: não contém um state_dict de tensores. Use o checkpoint publicado pelos autores do CRMH.',
@@ -926,6 +947,8 @@ PT: dict[str, str] = {
         'O disco da base de dados clínica está cheio: o processamento parou e ainda não tinha sido guardada nenhuma imagem. Liberte algum espaço e execute novamente o mesmo comando para retomar.',
     'Processing stopped on an unexpected error; what was saved is kept. Run again with --verbose for details.':
         'O processamento parou devido a um erro inesperado; o que foi guardado mantém-se. Execute novamente com --verbose para ver os detalhes.',
+    'Processing stopped on an unexpected error; see the log.':
+        'O processamento parou devido a um erro inesperado; veja o registo.',
     # --- services/run_lock.py --------------------------------------------------------------------
     'The disk holding the clinic database is full (less than {reserve_bytes} KiB free), so processing would stop at once; nothing was started. Free some space and run the same command again.':
         'O disco da base de dados clínica está cheio (menos de {reserve_bytes} KiB livres), pelo que o processamento pararia de imediato; nada foi iniciado. Liberte algum espaço e execute novamente o mesmo comando.',

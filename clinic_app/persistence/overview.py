@@ -17,13 +17,13 @@ from clinic_app.persistence import models as m
 
 def recording_names(s: Session, recording_ids: Iterable[int] | None = None, *,
                     session_ids: Iterable[int] | None = None) -> dict[int, RecordingName]:
-    """Recording id -> its name and latest run's status, for the given recordings or the
+    """Recording id -> its name and latest run's status (and error), for the given recordings or the
     recordings of the given sessions (both None: every recording)."""
     latest = (select(m.RunRow.recording_id, func.max(m.RunRow.id).label("run_id"))
               .group_by(m.RunRow.recording_id).subquery())
     q = (select(m.RecordingRow.id, m.RecordingRow.session_id, m.RecordingRow.file_path,
                 m.PatientRow.code, m.SessionRow.session_date, m.SessionRow.activity,
-                m.RunRow.id, m.RunRow.status)
+                m.RunRow.id, m.RunRow.status, m.RunRow.error)
          .join(m.SessionRow, m.SessionRow.id == m.RecordingRow.session_id)
          .join(m.PatientRow, m.PatientRow.id == m.SessionRow.child_id)
          .outerjoin(latest, latest.c.recording_id == m.RecordingRow.id)
@@ -34,12 +34,13 @@ def recording_names(s: Session, recording_ids: Iterable[int] | None = None, *,
     if session_ids is not None:
         q = q.where(m.RecordingRow.session_id.in_([int(i) for i in session_ids]))
     out: dict[int, RecordingName] = {}
-    for rid, sid, path, code, day, activity, run_id, status in s.execute(q):
+    for rid, sid, path, code, day, activity, run_id, status, error in s.execute(q):
         out[int(rid)] = RecordingName(
             recording_id=int(rid), session_id=int(sid), child_code=str(code), session_date=day,
             activity=str(activity or ""), file_name=PurePath(str(path)).name,
             latest_status=None if status is None else str(status),
-            latest_run_id=None if run_id is None else int(run_id))
+            latest_run_id=None if run_id is None else int(run_id),
+            latest_error=None if error is None else str(error))
     return out
 
 

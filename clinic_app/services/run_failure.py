@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 from clinic_app.domain.errors import ClinicError, StorageFull
 from clinic_app.domain.processing import RunStatus
+from clinic_app.domain.sentence import Sentence
 
 if TYPE_CHECKING:
     from clinic_app.services.run_lock import RunLock
@@ -64,7 +65,7 @@ def end_failed(runs: Any, run_id: int, exc: Exception, lock: RunLock | None) -> 
         log.error("processing run %s failed", run_id, exc_info=exc)
         error = ClinicError("Processing stopped on an unexpected error; what was saved is "
                             "kept. Run again with --verbose for details.", details=repr(exc))
-        stored = "Processing stopped on an unexpected error; see the log."
+        stored: str = Sentence("Processing stopped on an unexpected error; see the log.")
     if error is exc or isinstance(error, StorageFull):
         stored = error.user_message
     try:

@@ -160,3 +160,138 @@ def test_the_progress_of_a_real_run_is_shown_in_portuguese(portuguese, window, q
     for text in said:
         _no_english(text)
         assert "Frame" not in text and "Saved" not in text and "Done" not in text
+
+
+# --- the CRMH model files on the Settings page, and a failed run's reason ----------------------
+
+CRMH_REPO_PT = ("o repositório dos autores do CRMH (https://github.com/JiangWenPL/multiperson, "
+                "README: a pasta data e o modelo pré-treinado)")
+
+
+def _settings_walk(view) -> list[tuple[str, str]]:
+    from tests.gui.test_portuguese import Walk
+
+    walk = Walk()
+    walk.widget(view, "settings")
+    return walk.texts
+
+
+def test_the_crmh_model_files_are_said_in_portuguese_on_the_settings_page(portuguese, qtbot,
+                                                                          tmp_path):
+    """Every CRMH file missing, then the converted body chosen (found; the .pkl and its
+    companions then not needed), a file of the wrong arrays refused, and a chosen file damaged
+    afterwards: each row's state and where to obtain the file in Portuguese, none hidden."""
+    import numpy as np
+
+    from clinic_app.gui.settings_controller import SettingsController
+    from clinic_app.gui.settings_view import SettingsView
+    from clinic_app.services import settings as st
+    from tests.gui.test_portuguese import untranslated
+    from tests.pose.crmh.smpl_maker import make_smpl_arrays, write_crmh_models, write_smpl_pkl
+
+    empty = tmp_path / "models"
+    empty.mkdir()
+    view = SettingsView()
+    qtbot.addWidget(view)
+    ctl = SettingsController(view, st.AppSettings(model_dir=str(empty)))
+    rows = view.file_rows
+    assert rows["crmh_checkpoint.pt"].state.text() == (
+        f"em falta: {empty / 'crmh_checkpoint.pt'} (onde o obter: o modelo CRMH pré-treinado, "
+        f"com o nome crmh_checkpoint.pt (fonte: {CRMH_REPO_PT}))")
+    assert rows["SMPL_NEUTRAL.pkl"].state.text() == (
+        f"em falta: {empty / 'SMPL_NEUTRAL.pkl'} (onde o obter: o modelo SMPL neutro de "
+        "https://smpl.is.tue.mpg.de (ou o SMPL_NEUTRAL.pkl do SMPLify), com o nome "
+        "SMPL_NEUTRAL.pkl)")
+    assert rows["J_regressor_h36m.npy"].state.text().endswith(f"(onde o obter: {CRMH_REPO_PT})")
+    missing = _settings_walk(view)
+    assert untranslated(missing) == []
+
+    bad = tmp_path / "bad.npy"
+    np.save(bad, np.zeros(3))
+    assert not ctl.choose_file("J_regressor_h36m.npy", str(bad))
+    refused = rows["J_regressor_h36m.npy"].state.text()
+    assert refused.startswith(f"Não é possível usar {bad} como J_regressor_h36m.npy: "
+                              "J_regressor_h36m.npy não pode ser usado (forma errada): bad.npy "
+                              "devia ser um regressor de articulações (17, 6890), mas a sua "
+                              "forma é (3,)"), refused
+
+    (tmp_path / "source").mkdir()
+    source = write_crmh_models(tmp_path / "source", write_smpl_pkl(
+        tmp_path / "SMPL_NEUTRAL.pkl", make_smpl_arrays()))
+    chosen = tmp_path / "corpo.npz"
+    chosen.write_bytes((source / "crmh_smpl.npz").read_bytes())
+    assert ctl.choose_file("crmh_smpl.npz", str(chosen))
+    assert rows["crmh_smpl.npz"].state.text() == f"encontrado: {chosen}"
+    assert rows["SMPL_NEUTRAL.pkl"].state.text() == (
+        "não é preciso: os ficheiros encontrados ao lado fazem as suas vezes")
+    present = _settings_walk(view)
+    assert untranslated(present + [("refused", refused)]) == []
+
+    chosen.write_bytes(chosen.read_bytes()[:-10])  # damaged after it was chosen
+    ctl.refresh_files()
+    damaged = rows["crmh_smpl.npz"].state.text()
+    assert damaged.startswith(f"soma de verificação errada: {chosen} (o seu sha256 ")
+    assert damaged.endswith("que tinha quando foi escolhido (substituído ou danificado desde "
+                            "então); escolha-o novamente se o novo ficheiro estiver correto)")
+    assert untranslated(_settings_walk(view)) == []
+    screenshot(view, "pt/settings_model_files")
+
+
+def test_the_crmh_files_error_kept_as_text_reads_back_in_portuguese(portuguese, tmp_path):
+    """ModelFilesMissing lists every file (a sentence per file, joined): the same Portuguese
+    from the live error and from its English text as a run would keep it."""
+    from pathlib import Path
+
+    from clinic_app import language
+    from clinic_app.domain.errors import ModelFilesMissing
+    from clinic_app.pose.crmh.files import require_crmh_files
+
+    with pytest.raises(ModelFilesMissing) as caught:
+        require_crmh_files(Path("/nenhures"))
+    live = i18n.error_text(caught.value)
+    assert live.startswith("O modelo CRMH não pode arrancar: crmh_checkpoint.pt não está em "
+                           "/nenhures (onde o obter: o modelo CRMH pré-treinado, com o nome "
+                           f"crmh_checkpoint.pt (fonte: {CRMH_REPO_PT})); SMPL_NEUTRAL.pkl não "
+                           "está em /nenhures (onde o obter: o modelo SMPL neutro de ")
+    assert live.count("não está em /nenhures") == 5
+    assert i18n.core_message(str(caught.value.user_message)) == live
+    assert language.parse(str(caught.value.user_message))[0].startswith("The CRMH backend")
+    _no_english(live)
+
+
+def test_a_failed_run_says_why_in_portuguese_on_the_sessions_page(portuguese, window, tmp_path,
+                                                                  database):
+    """A real failed run (a text file saved under the video's name, processed): the run keeps
+    the English sentence; the Sessions page shows it in Portuguese under the recordings and
+    in the row's tooltip, beside the state "processamento falhou"."""
+    import shutil
+
+    from clinic_app import language
+    from clinic_app.domain.errors import RecordingError
+    from clinic_app.services.processing import ProcessingOptions, process_recording
+    from tests.gui.test_portuguese import Walk, untranslated
+
+    _people(window)
+    _session(window)
+    copy = tmp_path / "sessao.mp4"
+    shutil.copyfile(shared_file("pose2sim/single_cam01.mp4"), copy)
+    window.sessions.import_recording(str(copy))
+    rec = window.sessions.recordings()[0]
+    copy.write_text("Notas da terapeuta, guardadas com o nome do vídeo.\n")
+    with pytest.raises(RecordingError) as caught:
+        process_recording(database, rec.id, options=ProcessingOptions())
+    window.refresh_all()
+    window.show_page("sessions")
+    window.sessions.select_child("C017")
+    view = window.sessions_view
+    expected = language.translate("pt", caught.value.user_message)
+    assert expected != caught.value.user_message
+    assert view.failure.isVisibleTo(view)
+    assert view.failure.text() == f"O processamento falhou: {expected}"
+    assert view.recordings.item(0, 4).text() == "o processamento falhou"
+    assert view.recordings.item(0, 0).toolTip().endswith(f"O processamento falhou: {expected}")
+    walk = Walk()
+    walk.widget(view, "sessions")
+    assert untranslated(walk.texts) == []
+    _no_english(view.failure.text())
+    screenshot(view, "pt/sessions_failed_run")

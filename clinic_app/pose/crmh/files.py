@@ -19,6 +19,7 @@ from pathlib import Path
 
 from clinic_app.domain.errors import ClinicError, InvalidInput, ModelFilesMissing
 from clinic_app.domain.model_files import ChosenModelFile, file_sha256
+from clinic_app.domain.sentence import Sentence, joined
 
 CHECKPOINT = "crmh_checkpoint.pt"
 SMPL_NPZ = "crmh_smpl.npz"
@@ -26,14 +27,16 @@ SMPL_PKL = "SMPL_NEUTRAL.pkl"
 REGRESSOR_EXTRA = "J_regressor_extra.npy"
 REGRESSOR_H36M = "J_regressor_h36m.npy"
 MEAN_PARAMS = "neutral_smpl_mean_params.h5"
-CRMH_DATA = ("the CRMH authors' repository (https://github.com/JiangWenPL/multiperson, "
-             "README: the data folder and the pretrained model)")
-WHERE = {
-    CHECKPOINT: f"the pretrained CRMH model from {CRMH_DATA}, renamed {CHECKPOINT}",
-    SMPL_NPZ: f"made by `clinic-app models convert-smpl` from {SMPL_PKL} and the three files "
-              "below",
-    SMPL_PKL: "the neutral SMPL model from https://smpl.is.tue.mpg.de (or SMPLify's "
-              "SMPL_NEUTRAL.pkl), renamed SMPL_NEUTRAL.pkl",
+CRMH_DATA = Sentence("the CRMH authors' repository ({url}, README: the data folder and the "
+                     "pretrained model)", url="https://github.com/JiangWenPL/multiperson")
+#: where to obtain each file: core sentences (Settings shows them in the window's language)
+WHERE: dict[str, str] = {
+    CHECKPOINT: Sentence("the pretrained CRMH model from {source}, renamed {name}",
+                         source=CRMH_DATA, name=CHECKPOINT),
+    SMPL_NPZ: Sentence("made by `clinic-app models convert-smpl` from {pkl} and the three files "
+                       "below", pkl=SMPL_PKL),
+    SMPL_PKL: Sentence("the neutral SMPL model from {url} (or SMPLify's {name}), renamed {name}",
+                       url="https://smpl.is.tue.mpg.de", name=SMPL_PKL),
     REGRESSOR_EXTRA: CRMH_DATA,
     REGRESSOR_H36M: CRMH_DATA,
     MEAN_PARAMS: CRMH_DATA,
@@ -80,13 +83,15 @@ def _probe(folder: Path, name: str, chosen: Chosen | None, check: object) -> Fil
         try:
             actual = file_sha256(path)
         except OSError as exc:
-            return FileState(name, path, WRONG_SHAPE, WHERE[name], f"it cannot be read ({exc})",
-                             picked)
+            return FileState(name, path, WRONG_SHAPE, WHERE[name],
+                             Sentence("it cannot be read ({reason})",
+                                      reason=exc.strerror or type(exc).__name__), picked)
         if actual != expected:
             return FileState(name, path, WRONG_CHECKSUM, WHERE[name],
-                             f"its sha256 {actual[:12]}... is not the {expected[:12]}... it had "
-                             "when it was chosen (replaced or damaged since); choose it again "
-                             "if the new file is the right one", picked)
+                             Sentence("its sha256 {actual}... is not the {expected}... it had "
+                                      "when it was chosen (replaced or damaged since); choose "
+                                      "it again if the new file is the right one",
+                                      actual=actual[:12], expected=expected[:12]), picked)
     try:
         check(path)  # type: ignore[operator]
     except ClinicError as exc:
@@ -153,15 +158,20 @@ def _check_npz(path: Path) -> None:
 
 
 def describe(states: list[FileState]) -> str:
-    """One sentence per file that is not found: what is wrong and where to obtain it."""
-    lines = []
+    """One sentence per file that is not found: what is wrong and where to obtain it, joined
+    with "; " (a Sentence of Sentences, which a window translates part by part)."""
+    lines: list[str] = []
     for s in states:
-        if s.state == MISSING:
-            place = f"at {s.path}" if s.chosen else f"from {s.path.parent}"
-            lines.append(f"{s.name} is missing {place} (obtain it from {s.where})")
+        if s.state == MISSING and s.chosen:
+            lines.append(Sentence("{name} is missing at {path} (obtain it from {where})",
+                                  name=s.name, path=str(s.path), where=s.where))
+        elif s.state == MISSING:
+            lines.append(Sentence("{name} is missing from {folder} (obtain it from {where})",
+                                  name=s.name, folder=str(s.path.parent), where=s.where))
         elif s.state != FOUND:
-            lines.append(f"{s.name} cannot be used ({s.state}): {s.detail}")
-    return "; ".join(lines)
+            lines.append(Sentence("{name} cannot be used ({state}): {detail}", name=s.name,
+                                  state=s.state, detail=s.detail))
+    return joined(lines)
 
 
 def require_crmh_files(folder: Path, *, need_checkpoint: bool = True,

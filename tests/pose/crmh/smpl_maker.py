@@ -96,3 +96,24 @@ def write_smpl_plain_npz(path: Path, arrays: dict[str, object]) -> Path:
              if not isinstance(v, str)}
     np.savez(path, **plain)
     return path
+
+
+def write_crmh_models(folder: Path, smpl_pkl: Path) -> Path:
+    """`folder` with crmh_smpl.npz (made-up body, made-up regressors and mean) and no
+    checkpoint: enough for the CRMH backend with random weights."""
+    import h5py
+
+    from clinic_app.pose.crmh.smpl_files import convert_smpl
+
+    rng = np.random.default_rng(1)
+    extra = rng.dirichlet(np.ones(6890), 9)
+    h36m = rng.dirichlet(np.ones(6890), 17)
+    np.save(folder / "J_regressor_extra.npy", extra)
+    np.save(folder / "J_regressor_h36m.npy", h36m)
+    with h5py.File(folder / "neutral_smpl_mean_params.h5", "w") as h5:
+        h5["pose"] = rng.normal(0.0, 0.2, 72)
+        h5["shape"] = rng.normal(0.0, 0.5, 10)
+    convert_smpl(smpl_pkl, folder / "crmh_smpl.npz", extra=folder / "J_regressor_extra.npy",
+                 h36m=folder / "J_regressor_h36m.npy",
+                 mean=folder / "neutral_smpl_mean_params.h5")
+    return folder
