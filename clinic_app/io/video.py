@@ -10,6 +10,7 @@ import os
 from pathlib import Path
 
 from clinic_app.domain.errors import RecordingError
+from clinic_app.domain.sentence import Sentence
 from clinic_app.domain.sessions import VideoInfo
 
 
@@ -123,6 +124,7 @@ def check_readable(path: str | os.PathLike[str], info: VideoInfo,
             "camera; nothing was imported.",
             name=name, count=count, frame_count=info.frame_count, min_readable_share=MIN_READABLE_SHARE
         )
-    warning = (f"{name} is damaged: {count} of its {info.frame_count} frames can be read; "
-               f"only those {count} frames are imported.")
+    warning = Sentence("{name} is damaged: {count} of its {frame_count} frames can be read; "
+                       "only those {count} frames are imported.",
+                       name=name, count=count, frame_count=info.frame_count)
     return dataclasses.replace(info, frame_count=count), warning

@@ -291,6 +291,8 @@ PT: dict[str, str] = {
         '{p_name} não indica quantas imagens contém.',
     '{name} is damaged: only {count} of its {frame_count} frames can be read (at least {min_readable_share:.0%} are needed). Export or copy the recording again from the camera; nothing was imported.':
         '{name} está danificado: só é possível ler {count} das suas {frame_count} imagens (são precisas pelo menos {min_readable_share:.0%}). Exporte ou copie novamente a gravação a partir da câmara; nada foi importado.',
+    '{name} is damaged: {count} of its {frame_count} frames can be read; only those {count} frames are imported.':
+        '{name} está danificado: é possível ler {count} das suas {frame_count} imagens; só essas {count} imagens são importadas.',
     'The recording {path} cannot be read: {strerror}.':
         'Não é possível ler a gravação {path}: {strerror}.',
     '{p_name} is not a video this application can read (expected e.g. .mp4 or .avi).':
