@@ -15,8 +15,6 @@ the frame the loop has reached, not after the frames estimated beyond it.
 
 from __future__ import annotations
 
-import queue
-import threading
 import time
 from collections.abc import Iterable, Iterator
 from typing import Any, NamedTuple
@@ -24,11 +22,10 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from clinic_app.domain.skeleton import PersonFrame
+from clinic_app.pose.handover import Handover
 
 #: Frames estimated beyond the one the loop handles (each holds its frame's pixels).
 DEFAULT_DEPTH = 4
-
-_END = object()
 
 
 class Estimated(NamedTuple):
@@ -73,61 +70,40 @@ class EstimatesAhead:
         self._frames = frames
         self._estimator = estimator
         self._stop_at = int(stop_at)
-        self._queue: queue.Queue[object] = queue.Queue(maxsize=max(1, int(depth)))
-        self._stop = threading.Event()
-        self._thread: threading.Thread | None = None
+        self._handover = Handover(depth, "pose-ahead")
         #: CPU seconds of the estimating thread (the models' own worker threads not included)
         self.cpu_s = 0.0
 
-    def _put(self, item: object) -> bool:
-        while not self._stop.is_set():
-            try:
-                self._queue.put(item, timeout=0.1)
-                return True
-            except queue.Full:
-                continue
-        return False
+    @property
+    def started(self) -> bool:
+        return self._handover.started
+
+    @property
+    def running(self) -> bool:
+        return self._handover.running
 
     def _work(self) -> None:
         cpu0 = time.thread_time()
         try:
             for item in estimated_here(self._frames, self._estimator, self._stop_at):
-                if self._stop.is_set():
+                if self._handover.stopping:
                     return
                 if item.people is not None:
                     item = item._replace(state=self._estimator.get_state())
-                if not self._put(item):
+                if not self._handover.put(item):
                     return
-            self._put(_END)
-        except BaseException as exc:  # noqa: BLE001 - handed to the consuming thread
-            self._put(exc)
+            self._handover.finish()
         finally:
             self.cpu_s = time.thread_time() - cpu0
 
     def __iter__(self) -> Iterator[Estimated]:
-        if self._thread is not None:
-            raise RuntimeError("frames estimated ahead can be iterated only once")
-        self._thread = threading.Thread(target=self._work, name="pose-ahead", daemon=True)
-        self._thread.start()
-        while True:
-            try:
-                item = self._queue.get(timeout=0.5)
-            except queue.Empty:
-                if self._thread.is_alive():
-                    continue
-                return  # closed while iterating
-            if item is _END:
-                return
-            if isinstance(item, BaseException):
-                raise item
+        for item in self._handover.items(self._work):
             assert isinstance(item, Estimated)
             yield item
 
     def close(self) -> None:
         """Stop estimating and wait for the thread, so the estimator is free again."""
-        self._stop.set()
-        if self._thread is not None:
-            self._thread.join(timeout=10.0)
+        self._handover.close(timeout_s=10.0)
 
     def __enter__(self) -> EstimatesAhead:
         return self

@@ -12,8 +12,6 @@ readable, rather than ending quietly.
 from __future__ import annotations
 
 import os
-import queue
-import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -24,8 +22,7 @@ from clinic_app.domain.errors import InvalidInput, RecordingError
 from clinic_app.domain.sessions import VideoInfo
 from clinic_app.io.decoding import DecodeOptions
 from clinic_app.io.video import FRAME_COUNT_SLACK, probe_video
-
-_END = object()
+from clinic_app.pose.handover import Handover
 
 
 class FrameSource:
@@ -73,20 +70,16 @@ class FrameSource:
         self.times_missing = 0
         #: CPU seconds the reader thread has spent (decoding, converting, scaling)
         self.cpu_s = 0.0
-        self._queue: queue.Queue[object] = queue.Queue(maxsize=max(1, int(prefetch)))
-        self._stop = threading.Event()
-        self._thread: threading.Thread | None = None
-        self._started = False
+        self._handover = Handover(prefetch, "frame-reader")
 
     # -- reader thread -------------------------------------------------------------------
-    def _put(self, item: object) -> bool:
-        while not self._stop.is_set():
-            try:
-                self._queue.put(item, timeout=0.1)
-                return True
-            except queue.Full:
-                continue
-        return False
+    @property
+    def started(self) -> bool:
+        return self._handover.started
+
+    @property
+    def running(self) -> bool:
+        return self._handover.running
 
     def _read(self) -> None:
         cpu0 = time.thread_time()
@@ -99,31 +92,25 @@ class FrameSource:
         from clinic_app.io.decoding import decoder_for
 
         index = self.start_frame
-        try:
-            if self.start_frame >= self.info.frame_count:
-                self._put(_END)  # a finished run resumed: nothing left to read
+        if self.start_frame >= self.info.frame_count:
+            self._handover.finish()  # a finished run resumed: nothing left to read
+            return
+        decode = decoder_for(self.path, self.decode_options)
+        for index, time_s, frame in decode(self.path, self.size, self.scale,
+                                           self.start_frame, self.decode_options,
+                                           lambda: self._handover.stopping, self.step):
+            if not self._handover.put((index, time_s, frame)):
                 return
-            decode = decoder_for(self.path, self.decode_options)
-            for index, time_s, frame in decode(self.path, self.size, self.scale,
-                                               self.start_frame, self.decode_options,
-                                               self._stop.is_set, self.step):
-                if not self._put((index, time_s, frame)):
-                    return
-                index += 1
-            if self._stop.is_set():
-                return
-            if index < self.info.frame_count - FRAME_COUNT_SLACK:
-                self._put(
-                    RecordingError(
-                        "{path_name} is truncated or damaged: only {index} of its "
-                        "{frame_count} frames could be read.",
-                        path_name=self.path.name, index=index, frame_count=self.info.frame_count
-                    )
-                )
-                return
-            self._put(_END)
-        except Exception as exc:  # noqa: BLE001 - handed to the consuming thread
-            self._put(exc)
+            index += 1
+        if self._handover.stopping:
+            return
+        if index < self.info.frame_count - FRAME_COUNT_SLACK:
+            raise RecordingError(
+                "{path_name} is truncated or damaged: only {index} of its "
+                "{frame_count} frames could be read.",
+                path_name=self.path.name, index=index, frame_count=self.info.frame_count
+            )
+        self._handover.finish()
 
     # -- public --------------------------------------------------------------------------
     def __iter__(self) -> Iterator[tuple[int, np.ndarray]]:
@@ -135,22 +122,7 @@ class FrameSource:
         seconds from the file's first frame, as the container states it (None where it states
         none; see `times_missing`). With `skipped`, the frames the analysis step leaves out
         come too, with frame_bgr None (their times are stored all the same)."""
-        if self._started:
-            raise RuntimeError("a FrameSource can be iterated only once")
-        self._started = True
-        self._thread = threading.Thread(target=self._read, name="frame-reader", daemon=True)
-        self._thread.start()
-        while True:
-            try:
-                item = self._queue.get(timeout=0.5)
-            except queue.Empty:
-                if self._thread.is_alive():
-                    continue
-                return  # closed while iterating
-            if item is _END:
-                return
-            if isinstance(item, BaseException):
-                raise item
+        for item in self._handover.items(self._read):
             index: int
             time_s: float | None
             frame: np.ndarray
@@ -161,9 +133,7 @@ class FrameSource:
                 yield index, time_s, frame
 
     def close(self) -> None:
-        self._stop.set()
-        if self._thread is not None:
-            self._thread.join(timeout=5.0)
+        self._handover.close(timeout_s=5.0)
 
     def __enter__(self) -> FrameSource:
         return self
@@ -172,9 +142,9 @@ class FrameSource:
         self.close()
 
     def __del__(self) -> None:  # a forgotten source must not keep its thread decoding
-        stop = getattr(self, "_stop", None)
-        if stop is not None:
-            stop.set()
+        handover = getattr(self, "_handover", None)
+        if handover is not None:
+            handover.stop()
 
 
 def analysis_step(fps: float, analysis_fps: float | None) -> int:

@@ -74,4 +74,4 @@ def test_close_part_way_stops_the_thread(frames) -> None:
     first = next(iter(ahead))
     ahead.close()
     assert first.frame_index == 0
-    assert ahead._thread is not None and not ahead._thread.is_alive()
+    assert ahead.started and not ahead.running

@@ -90,7 +90,7 @@ def test_close_while_iterating_stops_the_reader(tmp_path):
     it = iter(source)
     next(it)
     source.close()
-    assert source._thread is not None and not source._thread.is_alive()
+    assert source.started and not source.running
 
 
 def test_start_at_or_past_the_end_yields_nothing():
