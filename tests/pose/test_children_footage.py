@@ -19,15 +19,16 @@ pytestmark = pytest.mark.slow
 
 #: clip -> (child found at least, therapist found at least, phantom tracks at most,
 #: duplicate person-frames at most). Measured (`clinic-app bench children`): as 100 % /
-#: 86.8 % / 0 / 5 (the therapist's legs are behind the table and the robot; a skeleton with
-#: his head and the child's legs is found twice on the child); bs 100 / 100 / 0 / 0; ce
+#: 86.8 % / 0 / 0 (the therapist's legs are behind the table and the robot; a skeleton with
+#: his head and the child's legs gives the legs back to the child, one standing on its head
+#: between them starts no person); bs 100 / 100 / 0 / 0; ce
 #: 64.5 % / - / 0 / 1 (the child, partly hidden by the kneeling adult); mfs 100 / 100 / 0 / 0;
 #: ms 98.9 / 100 / 0 / 0; sac 100 / 82.1 / 0 / 1 (three people seated side by side; the left
 #: woman, in dark clothes, is not seen by the landmark model in 11 of the frames she is
 #: missed); sq 100 / 100 / 0 / 0. The adult kneeling in the foreground of ce is labelled
 #: partial (not scored as found).
 LEVELS: dict[str, tuple[float, float | None, int, int]] = {
-    "as": (0.97, 0.84, 0, 7),
+    "as": (0.97, 0.84, 0, 0),
     "bs": (0.97, 0.97, 0, 2),
     "ce": (0.60, None, 0, 3),
     "mfs": (0.97, 0.97, 0, 2),
@@ -35,9 +36,9 @@ LEVELS: dict[str, tuple[float, float | None, int, int]] = {
     "sac": (0.97, 0.80, 0, 3),
     "sq": (0.97, 0.97, 0, 2),
 }
-#: Over the seven clips (measured: therapist 93.9 %, 7 duplicate person-frames).
+#: Over the seven clips (measured: therapist 93.9 %, 2 duplicate person-frames).
 THERAPIST_TOTAL = 0.93
-DUPLICATES_TOTAL = 9
+DUPLICATES_TOTAL = 2
 #: Clips whose roles the run gets right before anyone confirms them (measured: all but ce,
 #: where neither the child nor the kneeling adult is found).
 ROLES_RIGHT = {"as", "bs", "mfs", "ms", "sac", "sq"}
@@ -96,11 +97,11 @@ def test_no_phantom_and_few_duplicates(scores, name) -> None:
 
 def test_phantom_free_and_duplicate_free_where_measured_so(scores) -> None:
     """The robot, furniture and screens give no track of half a second in any of the seven
-    clips, and in four of them nobody is found twice (as, ce, sac: a few frames each)."""
+    clips, and in five of them nobody is found twice (ce, sac: one frame each)."""
     phantom_free = [n for n in LEVELS if not scores[n].phantom_tracks]
     assert len(phantom_free) == 7, phantom_free
     duplicate_free = {n for n in LEVELS if scores[n].duplicate_frames == 0}
-    assert {"bs", "mfs", "ms", "sq"} <= duplicate_free, duplicate_free
+    assert {"as", "bs", "mfs", "ms", "sq"} <= duplicate_free, duplicate_free
 
 
 def test_roles_are_right_before_confirmation_in_six_of_the_seven_clips(scores) -> None:

@@ -58,7 +58,9 @@ from clinic_app.pose.blazepose.duplicates import (  # noqa: F401
     FLIP_INDEX,
     confident_box,
     is_duplicate,
+    legs_on,
     made_of_others,
+    without_legs,
 )
 from clinic_app.pose.blazepose.finding import Finder
 from clinic_app.pose.blazepose.landmarks import (
@@ -486,6 +488,12 @@ class BlazePoseEstimator:
                 keep.append(i)
             elif not is_new:
                 dropped.append(i)
+        for n, i in enumerate(keep):
+            # A skeleton reaching from one person's head to another's legs: the legs go back
+            # to the person who stayed with them (duplicates.legs_on).
+            if any(legs_on(results[i][1], results[j][1],
+                           duplicate_fraction=self.duplicate_fraction) for j in keep[:n]):
+                results[i] = (results[i][0], without_legs(results[i][1]))
         kept_regions = [results[j][1].next_region for j in keep]
         for i in dropped:
             # An established region that slid onto someone else's body: its own person is

@@ -23,9 +23,16 @@ boxes overlap that much). A region started in this
 frame whose joints lie on the people already followed, a few on one and the rest on another,
 is a duplicate too (`made_of_others`): a skeleton with its head on a child's chest and its
 limbs on the adult beside him (MMASD bs) is the two of them, not a third person.
+A younger skeleton whose legs lie on an older one's legs while its upper body lies elsewhere
+spans two people (`legs_on`): one region reaching from an adult's head down to the child's
+legs beside him (MMASD as, a skeleton with the therapist's head and the child's legs). Its
+legs are the older one's, so they are taken from it (`without_legs`: their confidence set to
+0) and the rest, the upper body, stays its own person.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 
@@ -40,6 +47,14 @@ DUPLICATE_BOX_IOU = 0.55
 SHARED_BOX_IOU = 0.3
 SHARED_JOINT_DISTANCE = 0.15
 MIN_SHARED_JOINTS = 8
+#: BlazePose 33: the upper body (head, arms, hands) and the legs (knees, ankles, feet) of
+#: `legs_on`; the hips, between the two, go with the legs when they are taken.
+UPPER_JOINTS = np.arange(0, 23)
+LEG_JOINTS = np.arange(25, 33)
+LOWER_JOINTS = np.arange(23, 33)
+#: A younger skeleton spans two people where at least this many of its confident legs' joints
+#: agree with an older one's (within SHARED_JOINT_DISTANCE, as `joint_agreement`).
+MIN_SHARED_LEG_JOINTS = 4
 
 
 def is_duplicate(younger: LandmarkResult, older: LandmarkResult, *, is_new: bool,
@@ -78,6 +93,36 @@ def joint_agreement(a: LandmarkResult, b: LandmarkResult) -> float:
     gap = np.minimum(np.linalg.norm(ka - kb, axis=-1),
                      np.linalg.norm(ka - kb[FLIP_INDEX], axis=-1))
     return float((gap[both] < SHARED_JOINT_DISTANCE * size).mean())
+
+
+def legs_on(younger: LandmarkResult, older: LandmarkResult, *,
+            duplicate_fraction: float) -> bool:
+    """Whether `younger`'s legs are `older`'s while its upper body is not (module docstring):
+    at least `duplicate_fraction` of the leg joints confident in both, and
+    MIN_SHARED_LEG_JOINTS of them, lie within SHARED_JOINT_DISTANCE x the larger confident
+    extent of the same joint of `older` (left and right may be swapped), and less than
+    `duplicate_fraction` of the upper-body joints confident in both do."""
+    ok_y = younger.visibility * younger.presence >= 0.5
+    ok_o = older.visibility * older.presence >= 0.5
+    both = ok_y & ok_o
+    if both[LEG_JOINTS].sum() < MIN_SHARED_LEG_JOINTS:
+        return False
+    ky, ko = younger.keypoints_2d, older.keypoints_2d
+    size = max(float(np.ptp(confident_box(younger).reshape(2, 2), axis=0).max()),
+               float(np.ptp(confident_box(older).reshape(2, 2), axis=0).max()))
+    near = np.minimum(np.linalg.norm(ky - ko, axis=-1),
+                      np.linalg.norm(ky - ko[FLIP_INDEX], axis=-1)) < SHARED_JOINT_DISTANCE * size
+    legs = near[LEG_JOINTS][both[LEG_JOINTS]]
+    upper = near[UPPER_JOINTS][both[UPPER_JOINTS]]
+    return bool(legs.sum() >= MIN_SHARED_LEG_JOINTS and legs.mean() >= duplicate_fraction
+                and (upper.size == 0 or upper.mean() < duplicate_fraction))
+
+
+def without_legs(result: LandmarkResult) -> LandmarkResult:
+    """`result` with its hips and legs (LOWER_JOINTS) no longer confident (visibility 0)."""
+    visibility = result.visibility.copy()
+    visibility[LOWER_JOINTS] = 0.0
+    return dataclasses.replace(result, visibility=visibility)
 
 
 def confident_box(result: LandmarkResult) -> np.ndarray:

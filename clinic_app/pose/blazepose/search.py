@@ -64,6 +64,12 @@ MIN_FOLLOWED_CONFIDENCE = 0.5
 #: the labelled clips: skeletons on a person 0.3-1.9 (99th percentile; seated cross-legged,
 #: arms out), skeletons stretched over two or three seated people about 2.3-3.9.
 MAX_BODY_ASPECT = 2.2
+#: A new person's confident hips may lie above their confident shoulders (image y) by at most
+#: this share of the torso's length: a skeleton standing on its head, the hips a person's
+#: shoulders and the head on the child's chest beside him, is no new person (MMASD as, 0.9-1.0
+#: over its eight frames; people standing, seated, lying or leaning lie below 0). Someone
+#: already followed is not judged by it (a child bending to touch the floor).
+MAX_HIPS_ABOVE_SHOULDERS = 0.5
 
 
 def needs_body_search(width: int, height: int,
@@ -120,4 +126,17 @@ def plausible(keypoints: np.ndarray, confidence: np.ndarray, width: int, height:
               & (pts[:, 1] >= -0.5) & (pts[:, 1] <= height - 0.5))
     if inside.mean() < MIN_INSIDE_SHARE:
         return False
+    if not followed and upside_down(keypoints, ok):
+        return False
     return float(np.ptp(pts[:, 0])) <= MAX_BODY_ASPECT * float(np.ptp(pts[:, 1]))
+
+
+def upside_down(keypoints: np.ndarray, ok: np.ndarray) -> bool:
+    """Whether the confident hips lie above the confident shoulders by more than
+    MAX_HIPS_ABOVE_SHOULDERS x the torso's length (False where either pair is unseen)."""
+    shoulders, hips = [j for j in (11, 12) if ok[j]], [j for j in (23, 24) if ok[j]]
+    if not shoulders or not hips:
+        return False
+    top, bottom = keypoints[shoulders].mean(axis=0), keypoints[hips].mean(axis=0)
+    torso = float(np.hypot(*(bottom - top)))
+    return bool(torso > 0 and (top[1] - bottom[1]) > MAX_HIPS_ABOVE_SHOULDERS * torso)
