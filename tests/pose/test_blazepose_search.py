@@ -15,6 +15,7 @@ from clinic_app.pose.blazepose.search import (
     body_search_regions,
     needs_body_search,
     plausible,
+    upside_down,
 )
 from clinic_app.pose.factory import create_estimator
 from clinic_app.pose.video import FrameSource
@@ -173,3 +174,37 @@ def test_two_skeletons_agreeing_on_the_joints_both_see_are_one_person() -> None:
     assert box_iou(confident_box(adult), confident_box(child)) >= SHARED_BOX_IOU
     assert joint_agreement(adult, child) < 0.5
     assert not is_duplicate(child, adult, **kw)
+
+
+def test_a_skeleton_from_one_persons_head_to_anothers_legs_gives_the_legs_back() -> None:
+    """MMASD as: a region reaching from the therapist's head down to the child's legs beside
+    him. Its legs are the child's, its upper body is not: the legs are taken from it; two
+    people standing side by side, or one person found twice, are not judged so."""
+    from clinic_app.pose.blazepose.duplicates import LOWER_JOINTS, legs_on, without_legs
+
+    adult, child = _stick_figure(70, 5, 90), _stick_figure(110, 30, 70)
+    span = np.vstack([adult[:23], child[23:]])
+    assert legs_on(_result(span), _result(child), duplicate_fraction=0.5)
+    assert not legs_on(_result(adult), _result(child), duplicate_fraction=0.5)  # side by side
+    assert not legs_on(_result(child + 1.0), _result(child), duplicate_fraction=0.5)  # one, twice
+    legs_hidden = _result(span)
+    legs_hidden.visibility[25:33] = 0.2  # the legs unseen: nothing to judge by
+    assert not legs_on(legs_hidden, _result(child), duplicate_fraction=0.5)
+    split = without_legs(_result(span))
+    conf = split.visibility * split.presence
+    assert (conf[LOWER_JOINTS] == 0).all() and (conf[:23] == 1).all()
+    assert (split.keypoints_2d == span).all()
+
+
+def test_a_new_person_standing_on_their_head_is_not_plausible() -> None:
+    """MMASD as: a skeleton with its hips above its shoulders between the child and the
+    therapist; someone already followed may bend down, and a person lying down is a person."""
+    conf = np.ones(33)
+    upright = _stick_figure(100, 20, 80)
+    flipped = upright.copy()
+    flipped[:, 1] = 120.0 - flipped[:, 1]  # head down, feet up, in the same place
+    assert plausible(upright, conf, 200, 115)
+    assert not plausible(flipped, conf, 200, 115)
+    assert plausible(flipped, conf, 200, 115, followed=True)
+    lying = np.stack([upright[:, 1] + 40.0, upright[:, 0] - 40.0], axis=1)  # on its side
+    assert not upside_down(lying, conf >= 0.5)
