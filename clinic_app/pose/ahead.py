@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from clinic_app.domain.skeleton import PersonFrame
-from clinic_app.pose.handover import Handover
+from clinic_app.pose.handover import Handover, Produced
 
 #: Frames estimated beyond the one the loop handles (each holds its frame's pixels).
 DEFAULT_DEPTH = 4
@@ -56,7 +56,7 @@ def estimated_here(frames: Frames, estimator: Any, stop_at: int) -> Iterator[Est
         yield Estimated(index, time_s, frame, people, None, time.perf_counter() - t0)
 
 
-class EstimatesAhead:
+class EstimatesAhead(Produced):
     """The frames estimated in a thread of their own, up to `depth` frames ahead.
 
     Iterate once, in the thread that consumes the results; an exception raised by the frames
@@ -65,48 +65,27 @@ class EstimatesAhead:
     (or leaving the `with` block) stops the thread; the estimator may be used again after it.
     """
 
+    #: close() waits this long for the estimator to finish its frame, so it is free again
+    close_timeout_s = 10.0
+
     def __init__(self, frames: Frames, estimator: Any, *, stop_at: int,
                  depth: int = DEFAULT_DEPTH) -> None:
         self._frames = frames
         self._estimator = estimator
         self._stop_at = int(stop_at)
         self._handover = Handover(depth, "pose-ahead")
-        #: CPU seconds of the estimating thread (the models' own worker threads not included)
-        self.cpu_s = 0.0
-
-    @property
-    def started(self) -> bool:
-        return self._handover.started
-
-    @property
-    def running(self) -> bool:
-        return self._handover.running
 
     def _work(self) -> None:
-        cpu0 = time.thread_time()
-        try:
-            for item in estimated_here(self._frames, self._estimator, self._stop_at):
-                if self._handover.stopping:
-                    return
-                if item.people is not None:
-                    item = item._replace(state=self._estimator.get_state())
-                if not self._handover.put(item):
-                    return
-            self._handover.finish()
-        finally:
-            self.cpu_s = time.thread_time() - cpu0
+        for item in estimated_here(self._frames, self._estimator, self._stop_at):
+            if self._handover.stopping:
+                return
+            if item.people is not None:
+                item = item._replace(state=self._estimator.get_state())
+            if not self._handover.put(item):
+                return
+        self._handover.finish()
 
     def __iter__(self) -> Iterator[Estimated]:
         for item in self._handover.items(self._work):
             assert isinstance(item, Estimated)
             yield item
-
-    def close(self) -> None:
-        """Stop estimating and wait for the thread, so the estimator is free again."""
-        self._handover.close(timeout_s=10.0)
-
-    def __enter__(self) -> EstimatesAhead:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()

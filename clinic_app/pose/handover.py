@@ -4,14 +4,17 @@ The frame reader (pose.video.FrameSource: decoding) and the estimator run ahead 
 (pose.ahead.EstimatesAhead: the pose models) both work this way: a producer thread puts items
 into a bounded queue, so it runs at most `depth` items ahead; an exception it raises comes out
 of the consumer's iteration after every item made before it; close() stops the producer and
-waits for it.
+waits for it. `Produced` is the base of both: the producer thread's CPU time, whether it
+started and still runs, close() and the `with` block.
 """
 
 from __future__ import annotations
 
 import queue
 import threading
+import time
 from collections.abc import Callable, Iterator
+from typing import Self
 
 _END = object()
 
@@ -29,6 +32,8 @@ class Handover:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._name = name
+        #: CPU seconds the producer thread has spent (set when it ends)
+        self.cpu_s = 0.0
 
     @property
     def stopping(self) -> bool:
@@ -79,10 +84,13 @@ class Handover:
             yield item
 
     def _run(self, produce: Callable[[], None]) -> None:
+        cpu0 = time.thread_time()
         try:
             produce()
         except BaseException as exc:  # noqa: BLE001 - handed to the consuming thread
             self.put(exc)
+        finally:
+            self.cpu_s = time.thread_time() - cpu0
 
     def stop(self) -> None:
         """Ask the producer to stop, without waiting for it."""
@@ -93,3 +101,35 @@ class Handover:
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout=timeout_s)
+
+
+class Produced:
+    """Base of an iterable whose items a thread of its own makes through `self._handover`."""
+
+    _handover: Handover
+    #: how long close() waits for the producer thread
+    close_timeout_s = 5.0
+
+    @property
+    def cpu_s(self) -> float:
+        """CPU seconds the producer thread has spent (its libraries' own worker threads not
+        included)."""
+        return self._handover.cpu_s
+
+    @property
+    def started(self) -> bool:
+        return self._handover.started
+
+    @property
+    def running(self) -> bool:
+        return self._handover.running
+
+    def close(self) -> None:
+        """Stop the producer and wait for its thread."""
+        self._handover.close(timeout_s=self.close_timeout_s)
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

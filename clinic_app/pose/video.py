@@ -12,7 +12,6 @@ readable, rather than ending quietly.
 from __future__ import annotations
 
 import os
-import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -22,10 +21,10 @@ from clinic_app.domain.errors import InvalidInput, RecordingError
 from clinic_app.domain.sessions import VideoInfo
 from clinic_app.io.decoding import DecodeOptions
 from clinic_app.io.video import FRAME_COUNT_SLACK, probe_video
-from clinic_app.pose.handover import Handover
+from clinic_app.pose.handover import Handover, Produced
 
 
-class FrameSource:
+class FrameSource(Produced):
     """Iterable of (frame_index, frame_bgr) from start_frame to the end of the recording.
 
     frame_bgr is uint8 H x W x 3 (resized by `scale`); frame_index counts from 0 in the file.
@@ -68,27 +67,11 @@ class FrameSource:
         self.decode_options = decode or DecodeOptions()
         #: frames yielded so far whose container stated no time
         self.times_missing = 0
-        #: CPU seconds the reader thread has spent (decoding, converting, scaling)
-        self.cpu_s = 0.0
+        # the reader thread's CPU time (cpu_s) is its decoding, converting and scaling
         self._handover = Handover(prefetch, "frame-reader")
 
     # -- reader thread -------------------------------------------------------------------
-    @property
-    def started(self) -> bool:
-        return self._handover.started
-
-    @property
-    def running(self) -> bool:
-        return self._handover.running
-
     def _read(self) -> None:
-        cpu0 = time.thread_time()
-        try:
-            self._decode_all()
-        finally:
-            self.cpu_s = time.thread_time() - cpu0
-
-    def _decode_all(self) -> None:
         from clinic_app.io.decoding import decoder_for
 
         index = self.start_frame
@@ -131,15 +114,6 @@ class FrameSource:
                 self.times_missing += 1
             if frame is not None or skipped:
                 yield index, time_s, frame
-
-    def close(self) -> None:
-        self._handover.close(timeout_s=5.0)
-
-    def __enter__(self) -> FrameSource:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
 
     def __del__(self) -> None:  # a forgotten source must not keep its thread decoding
         handover = getattr(self, "_handover", None)
