@@ -22,23 +22,25 @@ pytestmark = pytest.mark.slow
 #: 86.8 % / 0 / 0 (the therapist's legs are behind the table and the robot; a skeleton with
 #: his head and the child's legs gives the legs back to the child, one standing on its head
 #: between them starts no person); bs 100 / 100 / 0 / 0; ce
-#: 64.5 % / - / 0 / 1 (the child, partly hidden by the kneeling adult); mfs 100 / 100 / 0 / 0;
-#: ms 98.9 / 100 / 0 / 0; sac 100 / 82.1 / 0 / 1 (three people seated side by side; the left
+#: 64.5 % / - / 0 / 0 (the child, partly hidden by the kneeling adult; the region sliding off
+#: him onto the standing adult reports nobody); mfs 100 / 100 / 0 / 0;
+#: ms 98.9 / 100 / 0 / 0; sac 100 / 82.1 / 0 / 0 (three people seated side by side; the left
 #: woman, in dark clothes, is not seen by the landmark model in 11 of the frames she is
-#: missed); sq 100 / 100 / 0 / 0. The adult kneeling in the foreground of ce is labelled
+#: missed; a squeezed second skeleton on the child in frame 0 is not followed); sq 100 / 100 /
+#: 0 / 0. The adult kneeling in the foreground of ce is labelled
 #: partial (not scored as found).
 LEVELS: dict[str, tuple[float, float | None, int, int]] = {
     "as": (0.97, 0.84, 0, 0),
-    "bs": (0.97, 0.97, 0, 2),
-    "ce": (0.60, None, 0, 3),
-    "mfs": (0.97, 0.97, 0, 2),
-    "ms": (0.95, 0.97, 0, 2),
-    "sac": (0.97, 0.80, 0, 3),
-    "sq": (0.97, 0.97, 0, 2),
+    "bs": (0.97, 0.97, 0, 0),
+    "ce": (0.60, None, 0, 0),
+    "mfs": (0.97, 0.97, 0, 0),
+    "ms": (0.95, 0.97, 0, 0),
+    "sac": (0.97, 0.80, 0, 0),
+    "sq": (0.97, 0.97, 0, 0),
 }
-#: Over the seven clips (measured: therapist 93.9 %, 2 duplicate person-frames).
+#: Over the seven clips (measured: therapist 93.9 %, no duplicate person-frame).
 THERAPIST_TOTAL = 0.93
-DUPLICATES_TOTAL = 2
+DUPLICATES_TOTAL = 0
 #: Clips whose roles the run gets right before anyone confirms them (measured: all but ce,
 #: where neither the child nor the kneeling adult is found).
 ROLES_RIGHT = {"as", "bs", "mfs", "ms", "sac", "sq"}
@@ -75,7 +77,9 @@ def test_the_child_is_found_in_90_percent_of_the_frames_in_six_of_seven_clips(sc
 def test_the_therapist_is_found_and_nobody_found_twice_over_the_seven_clips(scores) -> None:
     """A person lost by their region is looked for where they were last clearly seen and taken
     back at a lower pose flag; a region that slid onto a neighbour gives way; two skeletons
-    agreeing on the joints both see are one person."""
+    agreeing on the joints both see are one person; a new region whose skeleton the model does
+    not find again where its landmarks point is not followed, and a region unsure of its
+    person lying on someone else's joints reports nobody."""
     found = visible = 0
     for name in LEVELS:
         clip = clip_by_name(name)
@@ -88,7 +92,7 @@ def test_the_therapist_is_found_and_nobody_found_twice_over_the_seven_clips(scor
 
 
 @pytest.mark.parametrize("name", list(LEVELS))
-def test_no_phantom_and_few_duplicates(scores, name) -> None:
+def test_no_phantom_and_no_duplicate(scores, name) -> None:
     _, _, phantoms, duplicates = LEVELS[name]
     s = scores[name]
     assert len(s.phantom_tracks) <= phantoms, f"{name}: phantom tracks {s.phantom_tracks}"
@@ -97,11 +101,11 @@ def test_no_phantom_and_few_duplicates(scores, name) -> None:
 
 def test_phantom_free_and_duplicate_free_where_measured_so(scores) -> None:
     """The robot, furniture and screens give no track of half a second in any of the seven
-    clips, and in five of them nobody is found twice (ce, sac: one frame each)."""
+    clips, and in none of them is anybody found twice."""
     phantom_free = [n for n in LEVELS if not scores[n].phantom_tracks]
     assert len(phantom_free) == 7, phantom_free
     duplicate_free = {n for n in LEVELS if scores[n].duplicate_frames == 0}
-    assert {"as", "bs", "mfs", "ms", "sq"} <= duplicate_free, duplicate_free
+    assert duplicate_free == set(LEVELS), duplicate_free
 
 
 def test_roles_are_right_before_confirmation_in_six_of_the_seven_clips(scores) -> None:

@@ -27,7 +27,11 @@ Per frame:
     search.MIN_SEARCH_SCORE, ANCHOR_SCALE x its confident joints' extent) has slid
     onto someone else's body and gives way; that region's own person is then lost at its
     anchor and looked for there (1b), unless the region kept is centred there. A region new
-    in this frame whose skeleton lies on several older ones' is dropped too (duplicates.py);
+    in this frame whose skeleton lies on several older ones' is dropped too (duplicates.py),
+    and so is one whose skeleton the landmark model does not find again in the region its
+    own landmarks predict (`_reproduces`). An established region whose skeleton the model is
+    unsure of and which lies on someone else's joints (duplicates.unsure_on) goes on
+    following but reports no person in this frame;
 (4) each person's weak-perspective camera is fitted from the 2D and 3D joints.
 
 The followed regions and the schedule counters are the whole state: get_state() writes them
@@ -60,6 +64,7 @@ from clinic_app.pose.blazepose.duplicates import (  # noqa: F401
     is_duplicate,
     legs_on,
     made_of_others,
+    unsure_on,
     without_legs,
 )
 from clinic_app.pose.blazepose.finding import Finder
@@ -415,12 +420,14 @@ class BlazePoseEstimator:
                 continue
             results.append((followed, result))
         t2 = time.perf_counter()
-        people = self._merge_duplicates(results, first_new, fresh, frame_index)
+        people, unreported = self._merge_duplicates(results, first_new, fresh, frame_index,
+                                                    frame_bgr)
         for followed, result in people:
             clear = result.pose_score >= MIN_SEARCH_SCORE or followed.anchor is None
             kept.append(_Followed(followed.region_id, result.next_region,
                                   upright_around(result) if clear else followed.anchor))
         self._followed = kept
+        people = [(f, r) for f, r in people if f.region_id not in unreported]
         out = [self._person(f.region_id, r) for f, r in people]
         if self.with_segmentation:
             for person, (followed, result) in zip(out, people, strict=True):
@@ -457,12 +464,15 @@ class BlazePoseEstimator:
     def _merge_duplicates(
         self, results: list[tuple[_Followed, LandmarkResult]], first_new: int,
         fresh: set[int] | None = None, frame_index: int = 0,
-    ) -> list[tuple[_Followed, LandmarkResult]]:
+        frame_bgr: np.ndarray | None = None,
+    ) -> tuple[list[tuple[_Followed, LandmarkResult]], set[int]]:
         """Of two regions whose skeletons lie on one person keep the one that stayed with its
         person (module docstring, step 3; the rules in clinic_app.pose.blazepose.duplicates);
-        `fresh`: the region ids of lost people taken back in this frame."""
-        if len(results) < 2:
-            return results
+        `fresh`: the region ids of lost people taken back in this frame. A region started in
+        this frame (not a lost person taken back: the finder has looked at them already) that
+        no older one holds is kept only where its skeleton `_reproduces` in `frame_bgr`.
+        Returns the regions followed on, and the ids of those among them not reported as a
+        person in this frame (duplicates.unsure_on)."""
         fresh = fresh or set()
 
         def new(i: int) -> bool:
@@ -474,20 +484,29 @@ class BlazePoseEstimator:
             results[i][0].region_id))
         keep: list[int] = []
         dropped: list[int] = []
+        unsure: list[int] = []  # followed on, not reported in this frame (duplicates.unsure_on)
         for i in order:
             is_new = new(i)
-            if not any(
+            if any(
                 is_duplicate(results[i][1], results[j][1], is_new=is_new,
                              same_person_distance=self.same_person_distance,
                              duplicate_fraction=self.duplicate_fraction)
                 for j in keep
-            ) and not (is_new and made_of_others(
+            ) or (is_new and made_of_others(
                     results[i][1], [results[j][1] for j in keep],
                     same_person_distance=self.same_person_distance,
                     duplicate_fraction=self.duplicate_fraction)):
+                if not is_new:
+                    dropped.append(i)
+            elif not is_new and any(
+                    unsure_on(results[i][1], results[j][1],
+                              same_person_distance=self.same_person_distance,
+                              duplicate_fraction=self.duplicate_fraction) for j in keep):
+                unsure.append(i)
+            elif (frame_bgr is None or results[i][0].region_id in fresh
+                  or results[i][0].region_id < first_new
+                  or self._reproduces(frame_bgr, results[i][1])):
                 keep.append(i)
-            elif not is_new:
-                dropped.append(i)
         for n, i in enumerate(keep):
             # A skeleton reaching from one person's head to another's legs: the legs go back
             # to the person who stayed with them (duplicates.legs_on).
@@ -501,7 +520,19 @@ class BlazePoseEstimator:
             anchor = results[i][0].anchor
             if anchor is not None and not self._covered(anchor, kept_regions):
                 self.finder.lose(results[i][0].region_id, anchor, frame_index)
-        return [results[i] for i in sorted(keep, key=lambda i: results[i][0].region_id)]
+        followed = sorted(keep + unsure, key=lambda i: results[i][0].region_id)
+        return [results[i] for i in followed], {results[i][0].region_id for i in unsure}
+
+    def _reproduces(self, frame_bgr: np.ndarray, result: LandmarkResult) -> bool:
+        """Whether the landmark model, run again on the region `result`'s own landmarks
+        predict, still finds a person there (pose flag >= min_pose_score), as the body search
+        looks at a grid region's person again before following them. A detection that takes
+        part of a body for a whole person gives a squeezed skeleton that does not: MMASD sac,
+        frame 0, a second region on the seated child whose skeleton reached from her head to
+        her chest (pose flag 0.93) gave 0.004 there, the child's own regions 0.999."""
+        self.counts["landmark_runs"] += 1
+        again = self.landmarks.run(frame_bgr, result.next_region)
+        return bool(again.pose_score >= self.min_pose_score)
 
     @staticmethod
     def _person(region_id: int, result: LandmarkResult) -> PersonFrame:

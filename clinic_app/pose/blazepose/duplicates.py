@@ -7,7 +7,14 @@ this frame, within r of any joint of the older one: a detection that takes one b
 upper half for a whole person puts most of its joints on that body. Established
 regions are not judged by the second rule, because a person passing behind another
 has many joints near the other's (measured on multi_cam01: the man behind the
-woman). Real people side by side score 0.0 on both. Whatever its age, a younger
+woman, up to 0.82 of his joints, at pose flags of 0.99-1.0). Real people side by side
+score 0.0 on both. An established skeleton the model is unsure of (pose flag below
+SETTLED_SCORE) with that many joints on an older one's (`unsure_on`) is a region sliding off
+its person onto the one beside (MMASD ce: the child's region, 0.64 of its joints on the
+standing adult at a flag of 0.60): it is not reported as a person in that frame, but its
+region goes on following, since a low flag alone does not lose anyone. On the labelled
+clips and the Pose2Sim ones, real people reported together at such a flag had at most
+0.21 of their joints near the other's (single_cam02, the bystander behind the man). Whatever its age, a younger
 skeleton whose confident joints cover the same part of the image as an older one's
 (box IoU >= DUPLICATE_BOX_IOU) is a duplicate too: one region drifting over two
 people seated side by side gives a skeleton mixing both, on top of each one's own
@@ -38,7 +45,11 @@ import numpy as np
 
 from clinic_app.geometry.conventions import get_convention
 from clinic_app.pose.blazepose.landmarks import LandmarkResult
+from clinic_app.pose.blazepose.search import MIN_SEARCH_SCORE
 
+#: An established skeleton below this pose flag is one the model is unsure of (`unsure_on`;
+#: search.MIN_SEARCH_SCORE, the flag of a person clearly seen).
+SETTLED_SCORE = MIN_SEARCH_SCORE
 #: BlazePose 33: each joint's left/right counterpart
 FLIP_INDEX = get_convention("blazepose33").mirror_permutation()
 #: Two skeletons over the same part of the image are one person (see the module docstring).
@@ -74,8 +85,28 @@ def is_duplicate(younger: LandmarkResult, older: LandmarkResult, *, is_new: bool
         return True
     if not is_new:
         return False
+    return on_joints_of(younger, older, same_person_distance) >= duplicate_fraction or part_of(
+        ki, kj)
+
+
+def on_joints_of(younger: LandmarkResult, older: LandmarkResult,
+                 same_person_distance: float) -> float:
+    """Share (0..1) of `younger`'s 33 joints within r of any joint of `older` (r as in
+    `is_duplicate`: same_person_distance x the larger extent of the two skeletons)."""
+    ki, kj = younger.keypoints_2d, older.keypoints_2d
+    radius = same_person_distance * max(float(np.ptp(ki, axis=0).max()),
+                                        float(np.ptp(kj, axis=0).max()))
     gaps = np.linalg.norm(ki[:, None, :] - kj[None, :, :], axis=-1).min(axis=1)
-    return bool((gaps < radius).mean() >= duplicate_fraction) or part_of(ki, kj)
+    return float((gaps < radius).mean())
+
+
+def unsure_on(younger: LandmarkResult, older: LandmarkResult, *, same_person_distance: float,
+              duplicate_fraction: float) -> bool:
+    """Whether an established skeleton the model is unsure of (pose flag below
+    SETTLED_SCORE) lies on `older`'s joints as a new region's duplicate does (module
+    docstring): not a person to report in this frame."""
+    return bool(younger.pose_score < SETTLED_SCORE
+                and on_joints_of(younger, older, same_person_distance) >= duplicate_fraction)
 
 
 def joint_agreement(a: LandmarkResult, b: LandmarkResult) -> float:
