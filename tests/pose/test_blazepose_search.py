@@ -208,3 +208,54 @@ def test_a_new_person_standing_on_their_head_is_not_plausible() -> None:
     assert plausible(flipped, conf, 200, 115, followed=True)
     lying = np.stack([upright[:, 1] + 40.0, upright[:, 0] - 40.0], axis=1)  # on its side
     assert not upside_down(lying, conf >= 0.5)
+
+
+def test_a_near_miss_of_the_first_sweep_is_tried_again_on_the_next_frames() -> None:
+    """MMASD sac: the seated woman at the left, in dark clothes, is a near miss of frame 0's
+    sweep and is followed from frame 1 (the sweep alone came back to her on frame 27); the near
+    misses are part of the saved state. bs: the toy robot on the mat, a near miss as well, is
+    not taken on the next frames, being shorter than the smallest person expected."""
+    from clinic_app.benchmarks.labels import clip_by_name
+    from clinic_app.benchmarks.people_score import match_strength, track_boxes
+
+    def on(people, clip, frame_index):
+        found = []
+        for p in people:
+            box = track_boxes(p.keypoints_2d[None], p.confidences[None], p.box_xyxy[None])[0]
+            found.append({q.id for q in clip.people
+                          if q.visible_at(frame_index)
+                          and match_strength(box, q.box_at(frame_index)) > 0.0})
+        return found
+
+    try:
+        est, resumed, without = (create_estimator("blazepose") for _ in range(3))
+    except ModelFilesMissing as exc:
+        pytest.skip(f"BlazePose model files not installed: {exc.user_message}")
+    sac = clip_by_name("sac")
+    with FrameSource(sac.path()) as source:
+        frames = [frame for index, frame in source if index < 2]
+    assert not any("left" in ids for ids in on(est.estimate(frames[0], 0), sac, 0))
+    state = json.loads(json.dumps(est.get_state()))
+    assert state["finder"]["near"], "frame 0 left no near miss"
+    resumed.set_state(state)
+    without.set_state({**state, "finder": {**state["finder"], "near": []}})
+    people = est.estimate(frames[1], 1)
+    assert any("left" in ids for ids in on(people, sac, 1)), on(people, sac, 1)
+    again = resumed.estimate(frames[1], 1)
+    assert [p.region_id for p in again] == [p.region_id for p in people]
+    for a, b in zip(people, again, strict=True):
+        assert np.array_equal(a.keypoints_2d, b.keypoints_2d)
+    assert not any("left" in ids for ids in on(without.estimate(frames[1], 1), sac, 1))
+
+    bs = clip_by_name("bs")
+    est.reset()
+    with FrameSource(bs.path()) as source:
+        for index, frame in source:
+            if index > est.finder.sweep_period(frame.shape[1], frame.shape[0]):
+                break
+            people = est.estimate(frame, index)
+            if index == 0:
+                assert est.finder.near, "the robot is no near miss on frame 0"
+            assert all(on(people, bs, index)), (index, [p.box_xyxy for p in people])
+    for e in (est, resumed, without):
+        e.close()

@@ -24,22 +24,22 @@ pytestmark = pytest.mark.slow
 #: between them starts no person); bs 100 / 100 / 0 / 0; ce
 #: 64.5 % / - / 0 / 0 (the child, partly hidden by the kneeling adult; the region sliding off
 #: him onto the standing adult reports nobody); mfs 100 / 100 / 0 / 0;
-#: ms 98.9 / 100 / 0 / 0; sac 100 / 82.1 / 0 / 0 (three people seated side by side; the left
-#: woman, in dark clothes, is not seen by the landmark model in 11 of the frames she is
-#: missed; a squeezed second skeleton on the child in frame 0 is not followed); sq 100 / 100 /
-#: 0 / 0. The adult kneeling in the foreground of ce is labelled
-#: partial (not scored as found).
+#: ms 98.9 / 100 / 0 / 0; sac 100 / 99.3 / 0 / 0 (three people seated side by side; the left
+#: woman, in dark clothes, a near miss of the first frame's sweep, is followed from frame 1; a
+#: squeezed second skeleton on the child in frame 0 is not followed); sq 100 / 100 / 0 / 0.
+#: The adult kneeling in the foreground of ce is labelled partial (not scored as found).
 LEVELS: dict[str, tuple[float, float | None, int, int]] = {
     "as": (0.97, 0.84, 0, 0),
     "bs": (0.97, 0.97, 0, 0),
     "ce": (0.60, None, 0, 0),
     "mfs": (0.97, 0.97, 0, 0),
     "ms": (0.95, 0.97, 0, 0),
-    "sac": (0.97, 0.80, 0, 0),
+    "sac": (0.97, 0.97, 0, 0),
     "sq": (0.97, 0.97, 0, 0),
 }
-#: Over the seven clips (measured: therapist 93.9 %, no duplicate person-frame).
-THERAPIST_TOTAL = 0.93
+#: Over the seven clips (measured: therapist 97.6 %, 688 of 705 frames; no duplicate
+#: person-frame).
+THERAPIST_TOTAL = 0.97
 DUPLICATES_TOTAL = 0
 #: Clips whose roles the run gets right before anyone confirms them (measured: all but ce,
 #: where neither the child nor the kneeling adult is found).
@@ -76,10 +76,11 @@ def test_the_child_is_found_in_90_percent_of_the_frames_in_six_of_seven_clips(sc
 
 def test_the_therapist_is_found_and_nobody_found_twice_over_the_seven_clips(scores) -> None:
     """A person lost by their region is looked for where they were last clearly seen and taken
-    back at a lower pose flag; a region that slid onto a neighbour gives way; two skeletons
-    agreeing on the joints both see are one person; a new region whose skeleton the model does
-    not find again where its landmarks point is not followed, and a region unsure of its
-    person lying on someone else's joints reports nobody."""
+    back at a lower pose flag; a near miss of the first frame's sweep is tried again on the
+    next frames; a region that slid onto a neighbour gives way; two skeletons agreeing on the
+    joints both see are one person; a new region whose skeleton the model does not find again
+    where its landmarks point is not followed, and a region unsure of its person lying on
+    someone else's joints reports nobody."""
     found = visible = 0
     for name in LEVELS:
         clip = clip_by_name(name)

@@ -13,7 +13,8 @@ Per frame:
     search: the frame's size and the smallest person expected), the landmark model also
     sweeps a grid of body-sized regions, all of them on frame 0 and `search_per_frame` of
     them on each later frame; a region with a confident, plausible person that nobody
-    followed covers starts a new region;
+    followed covers starts a new region; the first frame's near misses are tried again on
+    the next frames (finding.py);
 (2) the landmark model runs on every region; a region whose pose flag falls below
     `min_pose_score`, or whose skeleton is not plausible as a person (search.plausible), is
     tried once more in a larger region and, where that finds nobody or a neighbour, on its
@@ -78,7 +79,7 @@ from clinic_app.pose.blazepose.search import MIN_PERSON_FRACTION, MIN_SEARCH_SCO
 from clinic_app.pose.blazepose.tiling import TILE_FRACTION, TILE_OVERLAP, detection_windows
 from clinic_app.pose.models import WHEEL_VERSION, verify_model_files
 
-STATE_VERSION = 3
+STATE_VERSION = 4
 #: The people limit: a group of ten (a class, a family with helpers) is followed whole.
 DEFAULT_MAX_PEOPLE = 10
 #: A region that lost its person is tried once more this much larger, in the same frame.
