@@ -63,6 +63,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="process the clip a second time with the estimator in its own "
                         "thread ahead of the processing loop (clinic_app.pose.ahead) and print "
                         "both, measured in one run")
+    parser.add_argument("--compare-lanes", action="store_true",
+                        help="process the clip a second time with the landmark runs of a frame "
+                        "made one after another on one interpreter of all the threads (the way "
+                        "before clinic_app.pose.blazepose.lanes) and print both, measured in "
+                        "one run")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -230,6 +235,10 @@ def run(args: argparse.Namespace) -> int:
             figures["before"] = measure(video, long_side, args.frames or None,
                                         args.chunk_frames, estimator, decoder="opencv",
                                         analysis_fps=args.analysis_fps)
+        if args.compare_lanes:
+            figures["one_lane"] = measure(video, long_side, args.frames or None,
+                                          args.chunk_frames, estimator | {"lanes": False},
+                                          analysis_fps=args.analysis_fps)
         if args.compare_ahead:
             figures["ahead"] = measure(video, long_side, args.frames or None,
                                        args.chunk_frames, estimator,
@@ -265,6 +274,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"  frames per track: {figures['tracks_frames_valid']}")
     if "before" in figures:
         _print_before_now(figures["before"], figures, "before (OpenCV decoding) -> now (PyAV)")
+    if "one_lane" in figures:
+        _print_before_now(figures["one_lane"], figures,
+                          "one lane (before) -> a lane per core (now)")
     if "ahead" in figures:
         _print_before_now(figures, figures["ahead"],
                           "estimator in the loop (the default) -> estimating ahead")

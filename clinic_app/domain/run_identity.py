@@ -27,6 +27,7 @@ EXECUTION_ONLY: tuple[tuple[str, ...], ...] = (
     ("versions", "opencv-python-headless"),
     ("versions", "av"),
     ("estimator", "num_threads"),
+    ("estimator", "lanes"),
     ("estimator", "device"),
     ("decoding", "decoder"),
 )

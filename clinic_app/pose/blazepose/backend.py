@@ -74,6 +74,7 @@ from clinic_app.pose.blazepose.landmarks import (
     LandmarkResult,
     segmentation_to_frame,
 )
+from clinic_app.pose.blazepose.lanes import FrameRuns, Lanes
 from clinic_app.pose.blazepose.roi import Region, region_from_keypoints
 from clinic_app.pose.blazepose.search import MIN_PERSON_FRACTION, MIN_SEARCH_SCORE, plausible
 from clinic_app.pose.blazepose.tiling import TILE_FRACTION, TILE_OVERLAP, detection_windows
@@ -172,6 +173,8 @@ class BlazePoseEstimator:
         refine_with_heatmap: bool = True,
         with_segmentation: bool = False,
         num_threads: int = 2,
+        lanes: bool = True,
+        solo: bool = True,
     ) -> None:
         if detect_interval < 1:
             raise InvalidInput("detect_interval must be 1 or more frames, not "
@@ -181,13 +184,29 @@ class BlazePoseEstimator:
             raise InvalidInput("max_people must be 1 or more, not {max_people}.",
                                max_people=max_people)
         files = verify_model_files(Path(models_dir) if models_dir is not None else None)
+        # With lanes, each of up to `num_threads` lanes (this thread and helpers) runs whole
+        # landmark runs on a one-thread model (lanes.py), and the detector, run while the
+        # helpers work, keeps the threads they leave.
+        helpers = min(int(num_threads), int(max_people)) - 1 if lanes else 0
+        helpers = max(0, helpers)
+        landmark_threads = 1 if helpers else int(num_threads)
+
+        def landmark_model() -> LandmarkModel:
+            return LandmarkModel(
+                files["pose_landmark_full.tflite"], num_threads=landmark_threads,
+                refine=refine_with_heatmap, segmentation=with_segmentation,
+            )
+
         self.detector = PoseDetector(
-            files["pose_detection.tflite"], num_threads=num_threads, min_score=min_detection_score
+            files["pose_detection.tflite"], num_threads=max(1, int(num_threads) - helpers),
+            min_score=min_detection_score,
         )
-        self.landmarks = LandmarkModel(
-            files["pose_landmark_full.tflite"], num_threads=num_threads,
+        self.landmarks = landmark_model()
+        self._lanes = Lanes(landmark_model, helpers) if helpers else None
+        self._solo = LandmarkModel(
+            files["pose_landmark_full.tflite"], num_threads=int(num_threads),
             refine=refine_with_heatmap, segmentation=with_segmentation,
-        )
+        ) if helpers and solo else None
         self.detect_interval = int(detect_interval)
         self.tile_interval = int(tile_interval or 3 * detect_interval)
         self.search_frames = int(search_frames)
@@ -373,14 +392,30 @@ class BlazePoseEstimator:
     def estimate(self, frame_bgr: np.ndarray, frame_index: int) -> list[PersonFrame]:
         if frame_bgr.ndim != 3 or frame_bgr.shape[2] != 3 or frame_bgr.dtype != np.uint8:
             raise InvalidInput("A video frame must be an 8-bit colour image (H x W x 3).")
-        height, width = frame_bgr.shape[:2]
         self.counts["frames"] += 1
         t0 = time.perf_counter()
+        lane_runs = None if self._lanes is None else self._lanes.frame(frame_bgr,
+                                                                       self.with_segmentation)
+        try:
+            return self._estimate(frame_bgr, frame_index, lane_runs, t0)
+        finally:
+            if lane_runs is not None:
+                lane_runs.close()
+
+    def _estimate(self, frame_bgr: np.ndarray, frame_index: int, lane_runs: FrameRuns | None,
+                  t0: float) -> list[PersonFrame]:
+        height, width = frame_bgr.shape[:2]
         first_new = self._next_id
+        # Each followed region's first landmark run depends on nothing else in this frame:
+        # the helper lanes start on them at once, during the detector and the finder.
+        queued: dict[int, int] = {}  # region id -> its run in `lane_runs`
+        self._queue(lane_runs, queued, self._followed)
         windows = self._windows_due(frame_index, width, height)
         if windows:
+            before = len(self._followed)
             self._add_new(self.detector.detect(frame_bgr, windows))
             self.counts["detector_runs"] += len(windows)
+            self._queue(lane_runs, queued, self._followed[before:])
         ready: dict[int, LandmarkResult] = {}  # this frame's landmarks, already computed
         room = self.max_people - len(self._followed)
         runs = self.finder.runs
@@ -401,6 +436,10 @@ class BlazePoseEstimator:
             cached = ready.pop(followed.region_id, None)
             if cached is not None and not (self.with_segmentation and cached.segmentation is None):
                 result = cached
+            elif lane_runs is not None and followed.region_id in queued:
+                result = lane_runs.result(queued.pop(followed.region_id), self.landmarks,
+                                          self._solo)
+                self.counts["landmark_runs"] += 1
             else:
                 result = self.landmarks.run(
                     frame_bgr, followed.region, with_segmentation=self.with_segmentation
@@ -440,6 +479,13 @@ class BlazePoseEstimator:
         self.timings["landmarks"] += t2 - t1
         self.timings["postprocess"] += time.perf_counter() - t2
         return out
+
+    @staticmethod
+    def _queue(runs: FrameRuns | None, queued: dict[int, int],
+               followed: list[_Followed]) -> None:
+        if runs is not None and followed:
+            for f, index in zip(followed, runs.add([f.region for f in followed]), strict=True):
+                queued[f.region_id] = index
 
     def _retry(self, frame_bgr: np.ndarray, followed: _Followed,
                width: int, height: int) -> LandmarkResult:
@@ -552,6 +598,10 @@ class BlazePoseEstimator:
         )
 
     def close(self) -> None:
+        if self._lanes is not None:
+            self._lanes.close()
+        if self._solo is not None:
+            self._solo.close()
         self.detector.close()
         self.landmarks.close()
 
