@@ -107,9 +107,9 @@ def test_one_thread_has_one_lane_and_threads_are_not_oversubscribed():
     try:
         assert single._lanes is None
         assert single.landmarks._num_threads == 1
-        assert pair._lanes is not None and len(pair._lanes._models) == 1
+        assert pair._lanes is not None and len(pair._lanes.lanes) == 1
         assert pair.landmarks._num_threads == 1
-        assert pair._lanes._models[0]._num_threads == 1
+        assert pair._lanes.lanes[0].landmarks._num_threads == 1
     finally:
         single.close()
         pair.close()
@@ -125,12 +125,12 @@ def test_an_error_in_a_lane_comes_out_and_the_threads_end_on_close():
     indices = runs.add([region, region, region])
     for index in indices:
         with pytest.raises(Exception, match="depth"):
-            runs.result(index, estimator.landmarks)
+            runs.result(index, estimator._lane)
     runs.close()
     # the lanes still work after it
     frame = _frames("pose2sim/multi_cam01.mp4", 640, 1)[0]
     runs = lanes.frame(frame)
-    got = [runs.result(i, estimator.landmarks) for i in runs.add([region] * 3)]
+    got = [runs.landmarks(i, estimator._lane) for i in runs.add([region] * 3)]
     runs.close()
     direct = estimator.landmarks.run(frame, region)
     for result in got:

@@ -74,7 +74,7 @@ from clinic_app.pose.blazepose.landmarks import (
     LandmarkResult,
     segmentation_to_frame,
 )
-from clinic_app.pose.blazepose.lanes import FrameRuns, Lanes
+from clinic_app.pose.blazepose.lanes import FrameRuns, Lane, Lanes
 from clinic_app.pose.blazepose.roi import Region, region_from_keypoints
 from clinic_app.pose.blazepose.search import MIN_PERSON_FRACTION, MIN_SEARCH_SCORE, plausible
 from clinic_app.pose.blazepose.tiling import TILE_FRACTION, TILE_OVERLAP, detection_windows
@@ -184,29 +184,28 @@ class BlazePoseEstimator:
             raise InvalidInput("max_people must be 1 or more, not {max_people}.",
                                max_people=max_people)
         files = verify_model_files(Path(models_dir) if models_dir is not None else None)
-        # With lanes, each of up to `num_threads` lanes (this thread and helpers) runs whole
-        # landmark runs on a one-thread model (lanes.py), and the detector, run while the
-        # helpers work, keeps the threads they leave.
-        helpers = min(int(num_threads), int(max_people)) - 1 if lanes else 0
-        helpers = max(0, helpers)
-        landmark_threads = 1 if helpers else int(num_threads)
+        # With lanes, each of `num_threads` lanes (this thread and helpers) makes whole model
+        # runs on one-thread interpreters (lanes.py); a landmark run left alone may use
+        # them all (`solo`).
+        helpers = max(0, int(num_threads) - 1) if lanes else 0
+        threads = 1 if helpers else int(num_threads)
 
-        def landmark_model() -> LandmarkModel:
+        def landmark_model(threads: int = threads) -> LandmarkModel:
             return LandmarkModel(
-                files["pose_landmark_full.tflite"], num_threads=landmark_threads,
+                files["pose_landmark_full.tflite"], num_threads=threads,
                 refine=refine_with_heatmap, segmentation=with_segmentation,
             )
 
-        self.detector = PoseDetector(
-            files["pose_detection.tflite"], num_threads=max(1, int(num_threads) - helpers),
-            min_score=min_detection_score,
-        )
+        def detector() -> PoseDetector:
+            return PoseDetector(files["pose_detection.tflite"], num_threads=threads,
+                                min_score=min_detection_score)
+
+        self.detector = detector()
         self.landmarks = landmark_model()
-        self._lanes = Lanes(landmark_model, helpers) if helpers else None
-        self._solo = LandmarkModel(
-            files["pose_landmark_full.tflite"], num_threads=int(num_threads),
-            refine=refine_with_heatmap, segmentation=with_segmentation,
-        ) if helpers and solo else None
+        self._lane = Lane(self.landmarks, self.detector,
+                          landmark_model(int(num_threads)) if helpers and solo else None)
+        self._lanes = (Lanes([Lane(landmark_model(), detector()) for _ in range(helpers)])
+                       if helpers else None)
         self.detect_interval = int(detect_interval)
         self.tile_interval = int(tile_interval or 3 * detect_interval)
         self.search_frames = int(search_frames)
@@ -413,7 +412,7 @@ class BlazePoseEstimator:
         windows = self._windows_due(frame_index, width, height)
         if windows:
             before = len(self._followed)
-            self._add_new(self.detector.detect(frame_bgr, windows))
+            self._add_new(self._detect(frame_bgr, windows, lane_runs))
             self.counts["detector_runs"] += len(windows)
             self._queue(lane_runs, queued, self._followed[before:])
         ready: dict[int, LandmarkResult] = {}  # this frame's landmarks, already computed
@@ -437,8 +436,7 @@ class BlazePoseEstimator:
             if cached is not None and not (self.with_segmentation and cached.segmentation is None):
                 result = cached
             elif lane_runs is not None and followed.region_id in queued:
-                result = lane_runs.result(queued.pop(followed.region_id), self.landmarks,
-                                          self._solo)
+                result = lane_runs.landmarks(queued.pop(followed.region_id), self._lane)
                 self.counts["landmark_runs"] += 1
             else:
                 result = self.landmarks.run(
@@ -479,6 +477,13 @@ class BlazePoseEstimator:
         self.timings["landmarks"] += t2 - t1
         self.timings["postprocess"] += time.perf_counter() - t2
         return out
+
+    def _detect(self, frame_bgr: np.ndarray, windows: list[Window],
+                lane_runs: FrameRuns | None) -> list[Detection]:
+        if lane_runs is None or len(windows) < 2:
+            return self.detector.detect(frame_bgr, windows)
+        return self.detector.merge([lane_runs.result(i, self._lane)
+                                    for i in lane_runs.add(windows)])
 
     @staticmethod
     def _queue(runs: FrameRuns | None, queued: dict[int, int],
@@ -600,10 +605,7 @@ class BlazePoseEstimator:
     def close(self) -> None:
         if self._lanes is not None:
             self._lanes.close()
-        if self._solo is not None:
-            self._solo.close()
-        self.detector.close()
-        self.landmarks.close()
+        self._lane.close()
 
 
 def _nearer_another(found: Region, own: Region, others: list[Region]) -> bool:

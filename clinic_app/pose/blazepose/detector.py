@@ -145,12 +145,12 @@ class PoseDetector:
 
     def detect(self, frame_bgr: np.ndarray, windows: Sequence[Window]) -> list[Detection]:
         """Every person in the union of the windows, merged by weighted NMS in frame px."""
-        scores, coords = [], []
-        for window in windows:
-            s, c = self.raw_detections(frame_bgr, window)
-            scores.append(s)
-            coords.append(c)
-        return weighted_nms(np.concatenate(scores), np.concatenate(coords), self.nms_iou)
+        return self.merge([self.raw_detections(frame_bgr, window) for window in windows])
+
+    def merge(self, raws: Sequence[tuple[np.ndarray, np.ndarray]]) -> list[Detection]:
+        """The windows' raw_detections, in window order, merged by weighted NMS."""
+        return weighted_nms(np.concatenate([s for s, _ in raws]),
+                            np.concatenate([c for _, c in raws]), self.nms_iou)
 
     def close(self) -> None:
         self._interpreter = None  # type: ignore[assignment]
