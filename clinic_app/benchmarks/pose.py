@@ -9,7 +9,12 @@ two people on a 2-core machine). Stage times are those of the service itself (it
 thread (with --compare-ahead, estimated too by the estimating thread ahead of it,
 clinic_app.pose.ahead: it then holds the models' time the loop did not hide). The decoder's own cost is measured apart, on the same frames. --compare-ahead
 processes the clip again with the estimator in its own thread ahead of the loop and prints
-both, with a digest of every stored array to show the results are the same.
+both, with a digest of every stored array to show the results are the same; --compare-lanes
+processes it twice more with a frame's model runs shared out over a lane per thread
+(clinic_app.pose.blazepose.lanes), in the loop and estimating ahead. With lanes the stage
+times stay the loop's own: "detect" is the detector and the finder in the calling lane while
+the helper lanes already make the followed regions' landmark runs (and share the detector's
+windows), "landmarks" the rest of those runs and the wait for them.
 
 On a machine shared with other work the wall-clock figures move with the load, so the process's
 CPU time per frame (all its threads: decoding, both models, tracking, database) is printed as
@@ -64,10 +69,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "thread ahead of the processing loop (clinic_app.pose.ahead) and print "
                         "both, measured in one run")
     parser.add_argument("--compare-lanes", action="store_true",
-                        help="process the clip a second time with the landmark runs of a frame "
-                        "made one after another on one interpreter of all the threads (the way "
-                        "before clinic_app.pose.blazepose.lanes) and print both, measured in "
-                        "one run")
+                        help="process the clip twice more with a frame's model runs shared out "
+                        "over a lane per thread (clinic_app.pose.blazepose.lanes), in the loop "
+                        "and estimating ahead, and print all three, measured in one run")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -236,9 +240,10 @@ def run(args: argparse.Namespace) -> int:
                                         args.chunk_frames, estimator, decoder="opencv",
                                         analysis_fps=args.analysis_fps)
         if args.compare_lanes:
-            figures["one_lane"] = measure(video, long_side, args.frames or None,
-                                          args.chunk_frames, estimator | {"lanes": False},
-                                          analysis_fps=args.analysis_fps)
+            for key, ahead in (("lanes", False), ("lanes_ahead", True)):
+                figures[key] = measure(video, long_side, args.frames or None,
+                                       args.chunk_frames, estimator | {"lanes": True},
+                                       analysis_fps=args.analysis_fps, estimate_ahead=ahead)
         if args.compare_ahead:
             figures["ahead"] = measure(video, long_side, args.frames or None,
                                        args.chunk_frames, estimator,
@@ -274,9 +279,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"  frames per track: {figures['tracks_frames_valid']}")
     if "before" in figures:
         _print_before_now(figures["before"], figures, "before (OpenCV decoding) -> now (PyAV)")
-    if "one_lane" in figures:
-        _print_before_now(figures["one_lane"], figures,
-                          "one lane (before) -> a lane per core (now)")
+    if "lanes" in figures:
+        _print_before_now(figures, figures["lanes"], "one lane (the default) -> a lane per thread")
+        _print_before_now(figures, figures["lanes_ahead"],
+                          "one lane (the default) -> a lane per thread, estimating ahead")
     if "ahead" in figures:
         _print_before_now(figures, figures["ahead"],
                           "estimator in the loop (the default) -> estimating ahead")

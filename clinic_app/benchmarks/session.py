@@ -9,8 +9,8 @@ committed). Prints frames per second end to end (import to the finished run), th
 CPU milliseconds per frame (all threads), and the projected time of one hour of such a
 recording. With --compare the same recording is processed a second time with the decoding
 before PyAV (OpenCV read + resize), with --compare-ahead with the estimator in its own thread
-ahead of the processing loop, with --compare-lanes with a frame's landmark runs one after another
-on one interpreter (before clinic_app.pose.blazepose.lanes), in the same run, so that they are measured on the same load;
+ahead of the processing loop, with --compare-lanes with a frame's model runs shared out over a
+lane per thread (clinic_app.pose.blazepose.lanes), in the same run, so that they are measured on the same load;
 the process's CPU is split by thread as in `bench pose`.
 
 Building the file is not timed. The default (10 minutes, 36,000 frames) takes most of an hour
@@ -53,9 +53,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also process it with the estimator in its own thread ahead of the "
                         "processing loop (clinic_app.pose.ahead)")
     parser.add_argument("--compare-lanes", action="store_true",
-                        help="also process it with a frame's landmark runs one after another "
-                        "on one interpreter of all the threads (before "
-                        "clinic_app.pose.blazepose.lanes)")
+                        help="also process it with a frame's model runs shared out over a "
+                        "lane per thread (clinic_app.pose.blazepose.lanes)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -84,7 +83,7 @@ def build_recording(clip: Path, minutes: float, folder: Path) -> tuple[Path, int
 
 def process_once(video: Path, max_long_side: int | None, analysis_fps: float | None,
                  decoder: str, estimate_ahead: bool = False,
-                 lanes: bool = True) -> dict[str, Any]:
+                 lanes: bool = False) -> dict[str, Any]:
     """Import and process `video` into a fresh database; the figures of that one run."""
     from clinic_app.benchmarks.fixture import bench_recording
     from clinic_app.benchmarks.pose import series_digest, thread_cpu_ms
@@ -101,7 +100,7 @@ def process_once(video: Path, max_long_side: int | None, analysis_fps: float | N
             opts = ProcessingOptions(max_long_side=max_long_side, analysis_fps=analysis_fps,
                                      decode=DecodeOptions(decoder=decoder),
                                      estimate_ahead=estimate_ahead,
-                                     estimator={} if lanes else {"lanes": False})
+                                     estimator={"lanes": True} if lanes else {})
             timings: dict[str, float] = {}
             run = process_recording(db, rec_id, options=opts, timings=timings)
             wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
@@ -152,9 +151,9 @@ def run(args: argparse.Namespace) -> int:
         t0 = time.perf_counter()
         video, n, rate = build_recording(args.clip, args.minutes, Path(tmp))
         figures["build_s"] = time.perf_counter() - t0
-        variants = ([("pyav", False, True)] + ([("opencv", False, True)] if args.compare else [])
-                    + ([("pyav", True, True)] if args.compare_ahead else [])
-                    + ([("pyav", False, False)] if args.compare_lanes else []))
+        variants = ([("pyav", False, False)] + ([("opencv", False, False)] if args.compare else [])
+                    + ([("pyav", True, False)] if args.compare_ahead else [])
+                    + ([("pyav", False, True)] if args.compare_lanes else []))
         for decoder, ahead, lanes in variants:
             figures["runs"].append(process_once(video, long_side, args.analysis_fps, decoder,
                                                 ahead, lanes))
@@ -172,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
           f"{figures['load_average']}")
     for r in figures["runs"]:
         label = ("OpenCV (before)" if r["decoder"] == "opencv" else "PyAV, ahead"
-                 if r["estimate_ahead"] else "PyAV, one lane" if not r["lanes"]
+                 if r["estimate_ahead"] else "PyAV, lanes" if r["lanes"]
                  else "PyAV (now)")
         print(f"  {label:<16} {r['fps_end_to_end']:6.1f} fps end to end "
               f"({r['speed_x_real_time']:.2f} x real time; target {TARGET_SPEED:g} x), "

@@ -12,9 +12,10 @@ run; the estimator's frames per second with decoding overlapped.
 Measured on the project's 2-core machine (load 1-3, so read the CPU ms and the per-call minimum
 rather than the wall figures): the landmark model without its segmentation head (pruning.py,
 bit-identical outputs) takes 4.4-4.9 ms per call instead of 7.8-9 ms, and the process's CPU
-time falls from about 80-89 to 50-58 ms per frame. Tried and not kept: two regions at once on
-two interpreters with one XNNPACK thread each (as fast as one interpreter with two threads,
-29.8/28.3 vs 31.2/33.8 fps, same CPU time); one XNNPACK thread instead of two (19-21 vs
+time falls from about 80-89 to 50-58 ms per frame. Tried and not kept as the default: two
+regions at once on two interpreters with one XNNPACK thread each (as fast as one interpreter
+with two threads, 29.8/28.3 vs 31.2/33.8 fps, same CPU time; now the backend's `lanes`
+option, measured by `bench pose --compare-lanes`); one XNNPACK thread instead of two (19-21 vs
 24-30 fps end to end). Python around the model (crop 0.1 ms, colour and scaling 0.04,
 heatmap refinement 0.08, get_tensor copies 0.01) is under 0.3 ms of each run.
 """

@@ -57,7 +57,7 @@ def _same(a, b) -> None:
 def _compare(frames: list[np.ndarray], **options) -> dict[str, int]:
     """Estimate `frames` with one lane and with lanes; assert everything equal; the runs made."""
     one = _estimator(lanes=False, num_threads=2, **options)
-    lanes = _estimator(num_threads=2, **options)
+    lanes = _estimator(lanes=True, num_threads=2, **options)
     assert one._lanes is None and lanes._lanes is not None
     try:
         for index, frame in enumerate(frames):
@@ -88,7 +88,7 @@ def test_lanes_resume_exactly_from_a_sequential_state():
     one = _estimator(lanes=False)
     for index, frame in enumerate(frames[:15]):
         one.estimate(frame, index)
-    resumed = _estimator()
+    resumed = _estimator(lanes=True)
     resumed.set_state(one.get_state())
     try:
         for index, frame in enumerate(frames[15:], start=15):
@@ -102,8 +102,8 @@ def test_lanes_resume_exactly_from_a_sequential_state():
 def test_one_thread_has_one_lane_and_threads_are_not_oversubscribed():
     # `process --workers N` gives each worker its share of the cores: with one thread there
     # is no helper; with two, one helper and every interpreter on one thread
-    single = _estimator(num_threads=1)
-    pair = _estimator(num_threads=2)
+    single = _estimator(lanes=True, num_threads=1)
+    pair = _estimator(lanes=True, num_threads=2)
     try:
         assert single._lanes is None
         assert single.landmarks._num_threads == 1
@@ -116,7 +116,7 @@ def test_one_thread_has_one_lane_and_threads_are_not_oversubscribed():
 
 
 def test_an_error_in_a_lane_comes_out_and_the_threads_end_on_close():
-    estimator = _estimator(num_threads=2)
+    estimator = _estimator(lanes=True, num_threads=2)
     lanes = estimator._lanes
     assert lanes is not None
     region = Region(50.0, 50.0, 80.0, 0.0)

@@ -115,3 +115,23 @@ def test_estimating_ahead_gives_the_series_of_estimating_in_the_loop(baseline, d
                             chunk_frames=CHUNK)
     assert run.status is RunStatus.DONE and run.frames_done == 100
     assert_same_series(stored_arrays(database, run.id), baseline["arrays"])
+
+
+def test_lanes_estimating_ahead_cancelled_and_resumed_give_the_same_series(baseline,
+                                                                          database) -> None:
+    """A frame's model runs shared out over lanes (pose.blazepose.lanes), the estimator ahead
+    of the loop, cancelled half way and resumed: the baseline's series exactly, and the lanes'
+    threads ended with each run."""
+    import threading
+
+    lanes = options(estimate_ahead=True, estimator={"lanes": True})
+    rec = add_recording(database, add_session(database), shared_file(VIDEO))
+    task = TaskContext()
+    task.on_progress = lambda fraction, message: task.cancel() if fraction >= 0.5 else None
+    with pytest.raises(Cancelled):
+        process_recording(database, rec.id, options=lanes, chunk_frames=CHUNK, task=task)
+    assert not [t for t in threading.enumerate() if t.name.startswith("blazepose-lane")]
+    run = process_recording(database, rec.id, options=lanes, chunk_frames=CHUNK)
+    assert run.status is RunStatus.DONE and run.frames_done == 100
+    assert_same_series(stored_arrays(database, run.id), baseline["arrays"])
+    assert not [t for t in threading.enumerate() if t.name.startswith("blazepose-lane")]

@@ -83,6 +83,10 @@ from clinic_app.pose.models import WHEEL_VERSION, verify_model_files
 STATE_VERSION = 4
 #: The people limit: a group of ten (a class, a family with helpers) is followed whole.
 DEFAULT_MAX_PEOPLE = 10
+#: Whether a frame's model runs are shared out over a lane per thread (lanes.py) unless asked
+#: otherwise. Off: on the project's two busy cores it measured as fast as one lane, not faster
+#: (`bench pose --compare-lanes`), with 5-10 % less CPU time.
+DEFAULT_LANES = False
 #: A region that lost its person is tried once more this much larger, in the same frame.
 LOST_ENLARGE = 1.4
 
@@ -173,7 +177,7 @@ class BlazePoseEstimator:
         refine_with_heatmap: bool = True,
         with_segmentation: bool = False,
         num_threads: int = 2,
-        lanes: bool = True,
+        lanes: bool = DEFAULT_LANES,
         solo: bool = True,
     ) -> None:
         if detect_interval < 1:
