@@ -132,6 +132,10 @@ def test_an_error_in_a_lane_comes_out_and_the_threads_end_on_close():
     runs = lanes.frame(frame)
     got = [runs.landmarks(i, estimator._lane) for i in runs.add([region] * 3)]
     runs.close()
+    # a run asked for after its frame was closed is refused, not waited for
+    (late,) = runs.add([region])
+    with pytest.raises(RuntimeError):
+        runs.result(late, estimator._lane)
     direct = estimator.landmarks.run(frame, region)
     for result in got:
         assert np.array_equal(result.keypoints_2d, direct.keypoints_2d)

@@ -84,8 +84,9 @@ STATE_VERSION = 4
 #: The people limit: a group of ten (a class, a family with helpers) is followed whole.
 DEFAULT_MAX_PEOPLE = 10
 #: Whether a frame's model runs are shared out over a lane per thread (lanes.py) unless asked
-#: otherwise. Off: on the project's two busy cores it measured as fast as one lane, not faster
-#: (`bench pose --compare-lanes`), with 5-10 % less CPU time.
+#: otherwise. Off: on two cores two one-thread invokes at once get through no more than one
+#: invoke of two threads does, so lanes only save the waiting threads' CPU, and the hand-overs
+#: between threads cost what that saves (`bench pose --compare-lanes`).
 DEFAULT_LANES = False
 #: A region that lost its person is tried once more this much larger, in the same frame.
 LOST_ENLARGE = 1.4

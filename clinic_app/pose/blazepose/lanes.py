@@ -145,6 +145,8 @@ class FrameRuns:
             self._run(other, lane)
         with self._cond:
             while job.state != _DONE:
+                if job.state == _PENDING:  # closed before anyone made it
+                    raise RuntimeError("a landmark run asked for after its frame was closed")
                 self._cond.wait()
         if isinstance(job.result, BaseException):
             raise job.result
