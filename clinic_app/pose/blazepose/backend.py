@@ -151,6 +151,9 @@ class BlazePoseEstimator:
     search_per_frame: grid regions the landmark model tries per frame while sweeping.
     with_segmentation: also return each person's silhouette (PersonFrame.segmentation, frame
         px, 0..1) from the landmark model's mask output; off by default (memory).
+    num_threads: the model threads (cores) this estimator uses.
+    lanes: share each frame's model runs out over a lane per thread instead of running them
+        one after another on interpreters of all the threads (lanes.py; same results).
     """
 
     name = "blazepose"
@@ -179,7 +182,6 @@ class BlazePoseEstimator:
         with_segmentation: bool = False,
         num_threads: int = 2,
         lanes: bool = DEFAULT_LANES,
-        solo: bool = True,
     ) -> None:
         if detect_interval < 1:
             raise InvalidInput("detect_interval must be 1 or more frames, not "
@@ -208,7 +210,7 @@ class BlazePoseEstimator:
         self.detector = detector()
         self.landmarks = landmark_model()
         self._lane = Lane(self.landmarks, self.detector,
-                          landmark_model(int(num_threads)) if helpers and solo else None)
+                          landmark_model(int(num_threads)) if helpers else None)
         self._lanes = (Lanes([Lane(landmark_model(), detector()) for _ in range(helpers)])
                        if helpers else None)
         self.detect_interval = int(detect_interval)
