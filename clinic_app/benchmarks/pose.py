@@ -9,7 +9,10 @@ two people on a 2-core machine). Stage times are those of the service itself (it
 thread (with --compare-ahead, estimated too by the estimating thread ahead of it,
 clinic_app.pose.ahead: it then holds the models' time the loop did not hide). The decoder's own cost is measured apart, on the same frames. --compare-ahead
 processes the clip again with the estimator in its own thread ahead of the loop and prints
-both, with a digest of every stored array to show the results are the same; --compare-lanes
+both, with a digest of every stored array to show the results are the same; --repeat N
+processes the clip N times and prints the median run with the slowest and fastest beside it
+(on a shared machine the same work moved between 30 and 50 fps from one minute to the next,
+so one run says little about the target); --compare-lanes
 processes it twice more with a frame's model runs shared out over a lane per thread
 (clinic_app.pose.blazepose.lanes), in the loop and estimating ahead. With lanes the stage
 times stay the loop's own: "detect" is the detector and the finder in the calling lane while
@@ -72,6 +75,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="process the clip twice more with a frame's model runs shared out "
                         "over a lane per thread (clinic_app.pose.blazepose.lanes), in the loop "
                         "and estimating ahead, and print all three, measured in one run")
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="process the clip this many times with the default settings and "
+                             "print the slowest, median and fastest run (the machine's own "
+                             "speed moves between runs; the other figures are the median run's)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -233,8 +240,9 @@ def run(args: argparse.Namespace) -> int:
         video, long_side = args.video, args.max_long_side or None
         if long_side and not args.from_full_size:
             video, long_side = scaled_copy(args.video, long_side, Path(tmp)), None
-        figures = measure(video, long_side, args.frames or None, args.chunk_frames, estimator,
-                          analysis_fps=args.analysis_fps)
+        runs = [measure(video, long_side, args.frames or None, args.chunk_frames, estimator,
+                        analysis_fps=args.analysis_fps) for _ in range(max(1, args.repeat))]
+        figures = median_run(runs)
         if args.compare:
             figures["before"] = measure(video, long_side, args.frames or None,
                                         args.chunk_frames, estimator, decoder="opencv",
@@ -277,6 +285,8 @@ def run(args: argparse.Namespace) -> int:
     threads = "  ".join(f"{k} {v:.1f}" for k, v in figures["cpu_ms_per_frame_by_thread"].items())
     print(f"  CPU ms per frame by thread: {threads}")
     print(f"  frames per track: {figures['tracks_frames_valid']}")
+    if "repeats" in figures:
+        _print_repeats(figures["repeats"])
     if "before" in figures:
         _print_before_now(figures["before"], figures, "before (OpenCV decoding) -> now (PyAV)")
     if "lanes" in figures:
@@ -287,6 +297,33 @@ def run(args: argparse.Namespace) -> int:
         _print_before_now(figures, figures["ahead"],
                           "estimator in the loop (the default) -> estimating ahead")
     return 0
+
+
+def median_run(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """The run with the median processing-loop fps, with every run's figures under "repeats"
+    when there were several (their stored series must be the same: the digest is compared)."""
+    ordered = sorted(runs, key=lambda r: r["fps_pipeline"] or 0.0)
+    figures = dict(ordered[(len(ordered) - 1) // 2])
+    if len(runs) > 1:
+        figures["repeats"] = [
+            {k: r[k] for k in ("fps_pipeline", "fps_end_to_end", "cpu_ms_per_frame",
+                               "series_sha256", "load_average")}
+            for r in runs]
+    return figures
+
+
+def _print_repeats(repeats: list[dict[str, Any]]) -> None:
+    loop = sorted(r["fps_pipeline"] or 0.0 for r in repeats)
+    cpu = sorted(r["cpu_ms_per_frame"] for r in repeats)
+    same = len({r["series_sha256"] for r in repeats}) == 1
+    print(f"  {len(repeats)} runs, in order: loop fps "
+          + " ".join(f"{r['fps_pipeline'] or 0:.1f}" for r in repeats))
+    print(f"    loop fps slowest / median / fastest: {loop[0]:.1f} / "
+          f"{loop[(len(loop) - 1) // 2]:.1f} / {loop[-1]:.1f} (target {TARGET_FPS:.0f}); "
+          f"runs at or above it: {sum(f >= TARGET_FPS for f in loop)} of {len(loop)}")
+    print(f"    process CPU ms per frame, least / median / most: {cpu[0]:.1f} / "
+          f"{cpu[(len(cpu) - 1) // 2]:.1f} / {cpu[-1]:.1f}")
+    print(f"    stored series {'identical in every run' if same else 'DIFFERENT between runs'}")
 
 
 def _print_before_now(before: dict[str, Any], figures: dict[str, Any], title: str) -> None:
