@@ -134,24 +134,43 @@ def fit_floor_plane(
     return FloorPlane(n, d, int(inliers.sum()), float(np.sqrt(np.mean(resid**2))))
 
 
-def shared_floor_offsets(feet: Sequence[np.ndarray]) -> np.ndarray:
+def weighted_median(values: np.ndarray, weights: np.ndarray | None = None) -> float:
+    """The median of `values` where each counts with its weight (>= 0): the smallest value
+    at which the weights reach half their sum; np.median where weights is None."""
+    v = np.asarray(values, dtype=np.float64).ravel()
+    if weights is None:
+        return float(np.median(v))
+    w = np.asarray(weights, dtype=np.float64).ravel()
+    order = np.argsort(v)
+    total = np.cumsum(w[order])
+    return float(v[order][np.searchsorted(total, 0.5 * total[-1])])
+
+
+def shared_floor_offsets(feet: Sequence[np.ndarray],
+                         weights: Sequence[np.ndarray] | None = None) -> np.ndarray:
     """Each person's floor distance (m) under one floor orientation shared by all.
 
     feet[k] (M_k, 3): person k's foot points over time. The floor is taken to contain the
     camera's x axis (no roll); its pitch is fitted on every person's feet, each centred on its
     own mean, so a tilted floor cannot absorb people standing on different planes. A person
     seen on the floor plane has offset = the camera's height above the floor along the normal.
-    With no depth spread at all the floor is taken as level.
+    With no depth spread at all the floor is taken as level. weights[k] (M_k,), where given:
+    how much each foot point counts, in the pitch's least squares and the offsets' medians
+    (a frame whose skeleton the model is unsure of, its feet placed anywhere, counts less).
     """
-    centred = [f - f.mean(0) for f in feet if len(f)]
+    ws = ([np.ones(len(f)) for f in feet] if weights is None
+          else [np.asarray(w, dtype=np.float64) for w in weights])
+    centred = [(f - f.mean(0), w) for f, w in zip(feet, ws, strict=True) if len(f)]
     if centred:
-        c = np.concatenate(centred)
-        szz = float((c[:, 2] ** 2).sum())
-        a = float((c[:, 1] * c[:, 2]).sum() / szz) if szz > 1e-4 else 0.0
+        c = np.concatenate([f for f, _ in centred])
+        w = np.concatenate([w for _, w in centred])
+        szz = float((w * c[:, 2] ** 2).sum())
+        a = float((w * c[:, 1] * c[:, 2]).sum() / szz) if szz > 1e-4 else 0.0
     else:
         a = 0.0
     n = np.array([0.0, -1.0, a]) / np.hypot(1.0, a)
-    return np.array([float(np.median(-(f @ n))) if len(f) else np.nan for f in feet])
+    return np.array([weighted_median(-(f @ n), None if weights is None else w) if len(f)
+                     else np.nan for f, w in zip(feet, ws, strict=True)])
 
 
 @dataclass(frozen=True)

@@ -122,6 +122,15 @@ def size_at_floor(person: PersonFrame, frame_height_px: int) -> tuple[float, flo
     return upright, floor, bool(feet)
 
 
+def skeleton_quality(person: PersonFrame) -> tuple[float, float]:
+    """(pose flag 0..1, mean joint confidence 0..1): how sure the landmark model is that this
+    skeleton is a person and where its joints are."""
+    conf = np.asarray(person.confidences, dtype=np.float64)
+    mean = float(np.mean(conf)) if conf.size and np.isfinite(conf).all() else 0.0
+    flag = float(person.score)
+    return (flag if math.isfinite(flag) else 0.0), mean
+
+
 def suit_share(hsv_pixels: np.ndarray, low: tuple[int, int, int],
                high: tuple[int, int, int]) -> float:
     """Share of HSV pixels (n, 3) inside [low, high], bounds included (as cv2.inRange)."""

@@ -23,11 +23,13 @@ Cues, strongest first (each decision is a `RoleDecision`: role, cue, confidence 
    tried both ways round on the two main tracks whose skeletons are read often enough; each person is placed (with the run's own
    placer) and clinic_app.geometry.floor scores it: the spread of the camera-to-floor
    distances the feet give under one shared floor pitch, plus how far the placed statures are
-   from the records. The lower cost by a clear margin over enough shared frames wins, unless
+   from the records; each frame weighted by how sure the model was of both skeletons. The lower cost by a clear margin over enough shared frames wins, unless
    the person it makes the child is no smaller at the common floor than the other.
 7. **only-person**: a single participant and one role to give.
 
-Everything else stays `unknown`. The evidence is accumulated frame by frame and kept in a
+A frame whose skeleton the model doubts (a pose flag under `evidence_min_pose_flag`: a person
+reported through a poor frame) is no evidence of size or geometry. Everything else stays
+`unknown`. The evidence is accumulated frame by frame and kept in a
 plain-JSON state, so a resumed run decides exactly as an uninterrupted one.
 """
 
@@ -49,9 +51,11 @@ from clinic_app.pose.tracking import torso_hsv
 
 UNKNOWN_ROLE = TrackRole.UNKNOWN.value
 OTHER_ROLE = TrackRole.OTHER.value
-_STATE_VERSION = 4
+_STATE_VERSION = 5
 _MAX_GEOMETRY_SAMPLES = 3000  # per track: enough for medians, a bounded resume state
 _MAX_SIZE_SAMPLES = 3000
+_SIZE_COLUMNS = 7  # _TrackEvidence.sizes
+_PLACED_COLUMNS = 11  # RoleAssigner.placed
 #: The clinic's suit by default: a saturated blue (OpenCV hue 100-130, i.e. 200-260 degrees).
 #: The authors' published range starts at hue 90, which takes in teal and cyan shirts.
 DEFAULT_SUIT_LOW, DEFAULT_SUIT_HIGH = (100, 140, 30), (130, 255, 200)
@@ -95,6 +99,11 @@ class RoleParams:
     geometry_stride: int = 3  # every n-th frame is placed both ways for the geometric cue
     geometry_margin_m: float = 0.05  # the better assignment's cost lower by at least this
     stature_weight: float = 1.0  # weight of the stature term against the floor term
+    #: a frame whose skeleton's pose flag is under this is no evidence of size or geometry
+    evidence_min_pose_flag: float = 0.5
+    #: a geometry frame counts with (the lower mean joint confidence of the two skeletons) to
+    #: this power: 0.9 counts 0.66 of a sure frame, 0.7 0.24, 0.6 0.13
+    geometry_confidence_power: float = 4.0
 
     def __post_init__(self) -> None:
         for name in ("suit_hsv_low", "suit_hsv_high"):
@@ -125,7 +134,8 @@ class _TrackEvidence:
     suit_share_sum: float = 0.0
     seen: int = 0  # frames the track was present at all
     box_height_px: float = 0.0  # sum over the frames seen, for the mean apparent size
-    #: rows [upright size px, floor row px, feet seen 0/1, posture code, frame height px]
+    #: rows [upright size px, floor row px, feet seen 0/1, posture code, frame height px,
+    #: pose flag, mean joint confidence] (role_evidence.skeleton_quality)
     sizes: list[list[float]] = field(default_factory=list)
     postures: dict[str, int] = field(default_factory=dict)  # frame -> posture code, bounded
 
@@ -147,7 +157,8 @@ class RoleAssigner:
     fps: float = 30.0
     evidence: dict[int, _TrackEvidence] = field(default_factory=dict)
     #: track -> rows [frame, foot xyz as child, stature as child, foot xyz as therapist,
-    #: stature as therapist] (metres, camera frame), every geometry_stride-th frame
+    #: stature as therapist, pose flag, mean joint confidence] (metres, camera frame), every
+    #: geometry_stride-th frame
     placed: dict[int, list[list[float]]] = field(default_factory=dict)
 
     def observe(self, people: list[PersonFrame], frame_bgr: np.ndarray | None,
@@ -177,7 +188,8 @@ class RoleAssigner:
             size = rev.size_at_floor(person, int(height_px))
             if size is not None and len(ev.sizes) < _MAX_SIZE_SAMPLES:
                 upright, floor, feet = size
-                ev.sizes.append([upright, floor, float(feet), float(posture), float(height_px)])
+                ev.sizes.append([upright, floor, float(feet), float(posture), float(height_px),
+                                 *rev.skeleton_quality(person)])
             if frame_index is not None and len(ev.postures) < _MAX_SIZE_SAMPLES:
                 ev.postures[str(int(frame_index))] = posture
 
@@ -206,6 +218,8 @@ class RoleAssigner:
             statures = estimate_stature_m(joints, self.convention)
             for p, foot, st in zip(tracked, feet, statures, strict=True):
                 row[_tid(p)] += [float(v) for v in foot] + [float(st)]
+        for p in tracked:
+            row[_tid(p)] += list(rev.skeleton_quality(p))
         for tid, values in row.items():
             samples = self.placed.setdefault(tid, [])
             if len(samples) < _MAX_GEOMETRY_SAMPLES and all(map(math.isfinite, values)):
@@ -263,8 +277,8 @@ class RoleAssigner:
         legs' pose rather than with the depth, and would fit noise); a small prior keeps it
         at the frame's top edge (a camera looking down at a room) where nobody moves in depth.
         """
-        rows = [np.asarray([r for r in ev.sizes if r[2] > 0 and int(r[3]) == rev.STANDING],
-                           np.float64).reshape(-1, 5)
+        rows = [np.asarray([r for r in self._sure_sizes(ev) if r[2] > 0
+                            and int(r[3]) == rev.STANDING], np.float64).reshape(-1, _SIZE_COLUMNS)
                 for ev in self.evidence.values()]
         rows = [r for r in rows if len(r) >= self.params.min_size_frames]
         if not rows:
@@ -279,13 +293,22 @@ class RoleAssigner:
 
         return float(min(candidates, key=cost)) if lowest > 0 else 0.0
 
+    def _sure_sizes(self, ev: _TrackEvidence) -> list[list[float]]:
+        """The size rows of frames whose skeleton the landmark model was sure of (pose flag
+        of at least evidence_min_pose_flag): a person held through a few poor frames
+        (pose.blazepose.backend) is still followed there, but a skeleton the model doubts
+        is drawn anywhere near the person, and one such frame is enough to move a median
+        made of a few dozen."""
+        bar = self.params.evidence_min_pose_flag
+        return [r for r in ev.sizes if r[5] >= bar]
+
     def size(self, tid: int, horizon: float | None = None) -> float | None:
         """Median upright size at the common floor: upright px / (floor row - horizon row)."""
         ev = self.evidence.get(tid)
         if ev is None or len(ev.sizes) < self.params.min_size_frames:
             return None
         y_h = self.horizon_row() if horizon is None else horizon
-        r = np.asarray(ev.sizes, np.float64).reshape(-1, 5)
+        r = np.asarray(self._sure_sizes(ev), np.float64).reshape(-1, _SIZE_COLUMNS)
         # Only frames whose floor contact is seen: the feet, or for someone sitting (told by
         # the skeleton's thighs) the hips and knees they sit on. A person cut by the frame's
         # bottom edge (or turned away, feet hidden) has no readable size, and a wrong child
@@ -373,26 +396,43 @@ class RoleAssigner:
 
         Cost = spread of the two people's camera-to-floor distances under one shared floor
         pitch (geometry.floor.shared_floor_offsets) + stature_weight * mean |placed stature -
-        recorded height|.
+        recorded height|, over the frames where the model was sure of both skeletons (pose
+        flags of evidence_min_pose_flag), each weighted by how confident their joints were
+        (geometry_confidence_power).
         """
-        from clinic_app.geometry.floor import shared_floor_offsets
+        from clinic_app.geometry.floor import shared_floor_offsets, weighted_median
 
         hc, ht = self.heights.get(Role.CHILD), self.heights.get(Role.THERAPIST)
         if hc is None or ht is None:
             return None
-        ra = np.asarray(self.placed.get(a, []), np.float64).reshape(-1, 9)
-        rb = np.asarray(self.placed.get(b, []), np.float64).reshape(-1, 9)
+        ra = np.asarray(self.placed.get(a, []), np.float64).reshape(-1, _PLACED_COLUMNS)
+        rb = np.asarray(self.placed.get(b, []), np.float64).reshape(-1, _PLACED_COLUMNS)
         shared, ia, ib = np.intersect1d(ra[:, 0], rb[:, 0], return_indices=True)
         if shared.size == 0:
             return None
         ra, rb = ra[ia], rb[ib]
+        # frames where the model was sure of both skeletons (see _sure_sizes): a doubtful
+        # skeleton's feet placed off the floor tilt the floor fitted on every foot
+        bar = self.params.evidence_min_pose_flag
+        sure = (ra[:, 9] >= bar) & (rb[:, 9] >= bar)
+        if not sure.any():
+            return None
+        ra, rb, shared = ra[sure], rb[sure], shared[sure]
         child, therapist = slice(1, 4), slice(5, 8)
+
+        # Each frame counts as much as the model is sure of both skeletons' joints: one frame
+        # of a half-hidden person, placed off the floor, otherwise tilts the floor fitted on
+        # every foot as much as a clear frame does (role margins measured per clip: `bench
+        # children`, tests/pose/test_role_evidence.py).
+        w = np.minimum(ra[:, 10], rb[:, 10]).clip(0.0, 1.0) ** self.params.geometry_confidence_power
+        if not w.sum() > 0:
+            return None
 
         def cost(first: np.ndarray, first_col: slice, first_h: float, second: np.ndarray,
                  second_col: slice, second_h: float) -> float:
-            offsets = shared_floor_offsets([first[:, first_col], second[:, second_col]])
-            st = [abs(float(np.median(first[:, first_col.stop])) - first_h),
-                  abs(float(np.median(second[:, second_col.stop])) - second_h)]
+            offsets = shared_floor_offsets([first[:, first_col], second[:, second_col]], [w, w])
+            st = [abs(weighted_median(first[:, first_col.stop], w) - first_h),
+                  abs(weighted_median(second[:, second_col.stop], w) - second_h)]
             return float(np.std(offsets)) + self.params.stature_weight * float(np.mean(st))
 
         a_child = cost(ra, child, hc, rb, therapist, ht)
