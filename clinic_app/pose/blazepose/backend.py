@@ -18,7 +18,9 @@ Per frame:
 (2) the landmark model runs on every region; a region whose pose flag falls below
     `min_pose_score`, or whose skeleton is not plausible as a person (search.plausible), is
     tried once more in a larger region and, where that finds nobody or a neighbour, on its
-    anchor (step 3), then dropped (and a search starts); the others move to the
+    anchor (step 3), then dropped (and a search starts; where its skeleton, at a pose flag
+    of HOLD_MIN_SCORE, is still plausible as a new person, it is reported in that frame
+    all the same: `_held`); the others move to the
     region their own landmarks 33-34 predict (mediapipe's tracking loop); a region larger
     than MAX_REGION_FACTOR x the frame's long side holds no one person;
 (3) of two regions on one person, the one that stayed with its person keeps them: a region
@@ -98,6 +100,14 @@ LOST_ENLARGE = 1.4
 #: (MMASD sac) came with regions of 1.0-2.0 of it.
 MIN_REGION_PX = 8.0
 MAX_REGION_FACTOR = 1.1
+#: The pose flag at which someone followed who slips under `min_pose_score` is still reported
+#: in that frame, where their skeleton is plausible as a new person (see `_held`). Measured on
+#: MMASD as: the therapist, his legs behind the table and the robot, drops to flags 0.0-0.49 in
+#: his missed frames while his skeleton stays good (mean joint confidence 0.74-0.91); regions on
+#: furniture and between people reached 0.37-0.46 too, so the flag alone does not say "person":
+#: only someone followed until the frame before, whose skeleton passes the full test of a new
+#: person, is reported, and only for that frame.
+HOLD_MIN_SCORE = 0.2
 #: The side of a person's anchor region (see the module docstring) over their skeleton's extent:
 #: an upright square on the body the model saw, not the region its landmarks 33-34 predict,
 #: which for an adult whose legs are hidden behind a table lies off the body; the landmark
@@ -380,6 +390,16 @@ class BlazePoseEstimator:
                           followed=followed)
         )
 
+    def _held(self, result: LandmarkResult, width: int, height: int) -> bool:
+        """Whether a followed person whose pose flag fell under `min_pose_score` is reported in
+        this frame all the same: a flag of HOLD_MIN_SCORE and a skeleton plausible as a new
+        person (all torso joints, MIN_NEW_CONFIDENCE, not upside down). They are lost all the
+        same (the finder looks for them where they were last seen, as for anyone lost), so a
+        doubtful skeleton never moves their region: only this frame's report is added. The
+        role evidence leaves such frames out (pose.roles, evidence_min_pose_flag).
+        """
+        return self._person_found(result, width, height, HOLD_MIN_SCORE, followed=False)
+
     def _accept(self, result: LandmarkResult, width: int, height: int,
                 min_score: float) -> bool:
         return (self._person_found(result, width, height, min_score)
@@ -438,6 +458,7 @@ class BlazePoseEstimator:
         t1 = time.perf_counter()
         results: list[tuple[_Followed, LandmarkResult]] = []
         kept: list[_Followed] = []
+        held: set[int] = set()  # reported in this frame, not followed on
         for followed in self._followed:
             cached = ready.pop(followed.region_id, None)
             if cached is not None and not (self.with_segmentation and cached.segmentation is None):
@@ -451,6 +472,7 @@ class BlazePoseEstimator:
                 )
                 self.counts["landmark_runs"] += 1
             established = followed.region_id < first_new
+            first = result
             if (not self._person_found(result, width, height, self.min_pose_score, established)
                     and established):
                 result = self._retry(frame_bgr, followed, width, height)
@@ -458,16 +480,25 @@ class BlazePoseEstimator:
                 # Someone followed until now is lost: look again next frame, where they were
                 # last seen first. A detection that the landmark model rejects at once was a
                 # false alarm and asks for nothing.
-                if followed.region_id < first_new:
-                    self._redetect = True
-                    self._search_until = frame_index + self.search_frames
-                    self.finder.lose(followed.region_id, followed.region, frame_index)
-                continue
+                if not established:
+                    continue
+                self._redetect = True
+                self._search_until = frame_index + self.search_frames
+                self.finder.lose(followed.region_id, followed.region, frame_index)
+                sure = [r for r in (first, result) if self._held(r, width, height)]
+                if not sure:
+                    continue
+                # ... but where the model still draws them a skeleton plausible as a new
+                # person, they are reported in this frame (see _held)
+                result = max(sure, key=lambda r: r.pose_score)
+                held.add(followed.region_id)
             results.append((followed, result))
         t2 = time.perf_counter()
         people, unreported = self._merge_duplicates(results, first_new, fresh, frame_index,
                                                     frame_bgr)
         for followed, result in people:
+            if followed.region_id in held:
+                continue  # lost all the same: the finder takes them back (see _held)
             clear = result.pose_score >= MIN_SEARCH_SCORE or followed.anchor is None
             kept.append(_Followed(followed.region_id, result.next_region,
                                   upright_around(result) if clear else followed.anchor))
