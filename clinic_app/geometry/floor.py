@@ -136,14 +136,20 @@ def fit_floor_plane(
 
 def weighted_median(values: np.ndarray, weights: np.ndarray | None = None) -> float:
     """The median of `values` where each counts with its weight (>= 0): the smallest value
-    at which the weights reach half their sum; np.median where weights is None."""
+    at which the weights reach half their sum, or the mean of it and the next where they
+    reach it exactly (so equal weights give np.median)."""
     v = np.asarray(values, dtype=np.float64).ravel()
     if weights is None:
         return float(np.median(v))
     w = np.asarray(weights, dtype=np.float64).ravel()
-    order = np.argsort(v)
-    total = np.cumsum(w[order])
-    return float(v[order][np.searchsorted(total, 0.5 * total[-1])])
+    order = np.argsort(v, kind="stable")
+    v, total = v[order], np.cumsum(w[order])
+    half = 0.5 * total[-1]
+    k = int(np.searchsorted(total, half))
+    if k + 1 < len(v) and np.isclose(total[k], half, rtol=1e-12, atol=0.0):
+        nxt = k + 1 + int(np.searchsorted(total[k + 1:], total[k], side="right"))
+        return 0.5 * float(v[k] + v[min(nxt, len(v) - 1)])
+    return float(v[k])
 
 
 def shared_floor_offsets(feet: Sequence[np.ndarray],
@@ -160,7 +166,8 @@ def shared_floor_offsets(feet: Sequence[np.ndarray],
     """
     ws = ([np.ones(len(f)) for f in feet] if weights is None
           else [np.asarray(w, dtype=np.float64) for w in weights])
-    centred = [(f - f.mean(0), w) for f, w in zip(feet, ws, strict=True) if len(f)]
+    centred = [(f - np.average(f, axis=0, weights=w), w) for f, w in zip(feet, ws, strict=True)
+               if len(f) and w.sum() > 0]
     if centred:
         c = np.concatenate([f for f, _ in centred])
         w = np.concatenate([w for _, w in centred])

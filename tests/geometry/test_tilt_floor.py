@@ -10,6 +10,8 @@ from clinic_app.geometry.floor import (
     choose_height_assignment,
     fit_floor_plane,
     foot_points,
+    shared_floor_offsets,
+    weighted_median,
 )
 from clinic_app.geometry.placement import make_placer, place_joints
 from clinic_app.geometry.stature import estimate_stature_m
@@ -106,3 +108,25 @@ def test_the_assignment_that_puts_both_on_one_floor_wins() -> None:
     known = fit_floor_plane(true_feet)
     again = choose_height_assignment(place, heights, "coco17", floor=known)
     assert again.best.order == (1, 0) and again.margin > 0.1
+
+
+def test_weighted_median_and_floor_offsets_weigh_each_foot_point() -> None:
+    assert weighted_median(np.array([3.0, 1.0, 2.0])) == 2.0
+    assert weighted_median(np.array([1.0, 2.0, 10.0]), np.array([1.0, 1.0, 5.0])) == 10.0
+    # Two people on one floor 1.2 m under a camera pitched by 0.1 rad, walking in depth; one
+    # foot point of the second person is 0.6 m off the floor (a misplaced skeleton).
+    rng = np.random.default_rng(3)
+    a = 0.1
+
+    def walk(near_m: float) -> np.ndarray:
+        z = rng.uniform(near_m, near_m + 1.0, 20)
+        return np.stack([np.zeros(20), 1.2 + a * z, z], 1)  # y down: the floor lower further
+
+    first, second = walk(1.5), walk(3.5)
+    second[0, 1] -= 0.6
+    second[0, 2] += 1.5
+    alike = shared_floor_offsets([first, second])
+    weights = [np.ones(20), np.r_[0.0, np.ones(19)]]
+    weighed = shared_floor_offsets([first, second], weights)
+    assert abs(weighed[0] - weighed[1]) < 1e-9 < abs(alike[0] - alike[1])
+    assert np.allclose(shared_floor_offsets([first, second], [np.ones(20)] * 2), alike)

@@ -19,27 +19,28 @@ pytestmark = pytest.mark.slow
 
 #: clip -> (child found at least, therapist found at least, phantom tracks at most,
 #: duplicate person-frames at most). Measured (`clinic-app bench children`): as 100 % /
-#: 86.8 % / 0 / 0 (the therapist's legs are behind the table and the robot; a skeleton with
+#: 89.3 % / 0 / 0 (the therapist's legs are behind the table and the robot; a skeleton with
 #: his head and the child's legs gives the legs back to the child, one standing on its head
-#: between them starts no person); bs 100 / 100 / 0 / 0; ce
-#: 64.5 % / - / 0 / 0 (the child, partly hidden by the kneeling adult; the region sliding off
+#: between them starts no person; in the frames where his pose flag drops under 0.5 his
+#: skeleton, still plausible as a new person, is reported); bs 100 / 100 / 0 / 0; ce
+#: 65.8 % / - / 0 / 0 (the child, partly hidden by the kneeling adult; the region sliding off
 #: him onto the standing adult reports nobody); mfs 100 / 100 / 0 / 0;
 #: ms 98.9 / 100 / 0 / 0; sac 100 / 99.3 / 0 / 0 (three people seated side by side; the left
 #: woman, in dark clothes, a near miss of the first frame's sweep, is followed from frame 1; a
 #: squeezed second skeleton on the child in frame 0 is not followed); sq 100 / 100 / 0 / 0.
 #: The adult kneeling in the foreground of ce is labelled partial (not scored as found).
 LEVELS: dict[str, tuple[float, float | None, int, int]] = {
-    "as": (0.97, 0.84, 0, 0),
+    "as": (0.97, 0.88, 0, 0),
     "bs": (0.97, 0.97, 0, 0),
-    "ce": (0.60, None, 0, 0),
+    "ce": (0.64, None, 0, 0),
     "mfs": (0.97, 0.97, 0, 0),
     "ms": (0.95, 0.97, 0, 0),
     "sac": (0.97, 0.97, 0, 0),
     "sq": (0.97, 0.97, 0, 0),
 }
-#: Over the seven clips (measured: therapist 97.6 %, 688 of 705 frames; no duplicate
+#: Over the seven clips (measured: therapist 98.0 %, 691 of 705 frames; no duplicate
 #: person-frame).
-THERAPIST_TOTAL = 0.97
+THERAPIST_TOTAL = 0.975
 DUPLICATES_TOTAL = 0
 #: Clips whose roles the run gets right before anyone confirms them (measured: all but ce,
 #: where neither the child nor the kneeling adult is found).
@@ -71,7 +72,7 @@ def test_child_and_therapist_found_at_the_measured_levels(scores, name) -> None:
 
 def test_the_child_is_found_in_90_percent_of_the_frames_in_six_of_seven_clips(scores) -> None:
     reached = [n for n in LEVELS if (scores[n].share(clip_by_name(n), "child") or 0) >= 0.9]
-    assert len(reached) >= 6, reached  # measured: all but ce (64.5 %)
+    assert len(reached) >= 6, reached  # measured: all but ce (65.8 %)
 
 
 def test_the_therapist_is_found_and_nobody_found_twice_over_the_seven_clips(scores) -> None:

@@ -7,6 +7,8 @@ the clinic's configured colour is.
 
 from __future__ import annotations
 
+import copy
+
 import cv2
 import numpy as np
 import pytest
@@ -118,3 +120,107 @@ def test_only_the_child_registered_with_two_long_tracks_the_main_one_is_the_chil
     assert decided[1].role == "child"
     assert decided[2].role in ("other", "unknown")
     assert decided[2].role != "child"
+
+
+# -- the role evidence of a real run: MMASD `as` processed by the real model -------------------
+
+
+@pytest.fixture(scope="module")
+def as_evidence():
+    """MMASD as (the child, the therapist whose legs are behind the table and the robot, a
+    half-hidden helper) through the whole service as `bench children` runs it: (the run's
+    final role evidence, its score against the by-eye labels)."""
+    import tempfile
+    from pathlib import Path
+
+    from clinic_app.benchmarks.fixture import bench_recording
+    from clinic_app.benchmarks.labels import SHARED_DATA, clip_by_name
+    from clinic_app.benchmarks.people_score import TrackObservation, score_clip, track_boxes
+    from clinic_app.persistence.database import open_database
+    from clinic_app.persistence.repositories import RunRepository, SkeletonRepository
+    from clinic_app.services.processing import ProcessingOptions, process_recording
+
+    if not SHARED_DATA.is_dir():
+        pytest.skip(f"the shared reference data is not at {SHARED_DATA}")
+    clip = clip_by_name("as")
+    with tempfile.TemporaryDirectory(prefix="clinic-as-roles-") as tmp:
+        db = open_database(Path(tmp) / "as.sqlite3")
+        try:
+            rec_id, _ = bench_recording(db, clip.path(), therapist_height_m=1.70)
+            run = process_recording(db, rec_id, options=ProcessingOptions())
+            assert run.id is not None
+            state = RunRepository(db).get_resume_state(run.id)
+            repo = SkeletonRepository(db)
+            roles = {info.track_id: info.role for info in repo.tracks(run.id)}
+            tracks = [TrackObservation(track_id=s.track_id, role=roles[s.track_id],
+                                       frames=s.frames[s.valid],
+                                       boxes=track_boxes(s.keypoints_2d[s.valid],
+                                                         s.confidences[s.valid],
+                                                         s.boxes[s.valid]))
+                      for s in repo.load_run_series(run.id)]
+            frames = run.frames_done
+        finally:
+            db.dispose()
+    assert state is not None
+    return state["roles"], score_clip(clip, tracks, frames=frames)
+
+
+def _assigner(state, **params) -> RoleAssigner:
+    roles = RoleAssigner(heights={"child": 1.10, "therapist": 1.70}, params=RoleParams(**params))
+    roles.set_state(copy.deepcopy(state))
+    return roles
+
+
+def _margin(roles: RoleAssigner, child: int, therapist: int) -> float:
+    """How much better (m) the right assignment's cost is than the wrong one's."""
+    scores = roles.geometry_scores(child, therapist)
+    assert scores is not None
+    return scores[1] - scores[0]
+
+
+@pytest.mark.slow
+def test_as_roles_come_from_the_floor_geometry_by_a_margin_that_weighing_frames_grows(
+        as_evidence) -> None:
+    """The child and the therapist of `as` are told apart by the floor geometry alone (their
+    sizes at the common floor are too alike). Weighing each frame by how confident the two
+    skeletons' joints are widens the margin (measured: 0.068 m with every frame alike, 0.085 m
+    weighed; the bar is 0.05 m), and the roles the run stored are right."""
+    state, score = as_evidence
+    assert score.roles_right, score.role_errors
+    child, therapist = score.main_track["child"], score.main_track["therapist"]
+    assert child is not None and therapist is not None
+    weighed = _assigner(state)
+    alike = _assigner(state, geometry_confidence_power=0.0)
+    assert _margin(weighed, child, therapist) >= _margin(alike, child, therapist) + 0.005
+    assert _margin(weighed, child, therapist) >= weighed.params.geometry_margin_m
+    decided = weighed.decide()
+    assert decided[child][:2] == ("child", RoleCue.GEOMETRY)
+    assert decided[therapist][:2] == ("therapist", RoleCue.GEOMETRY)
+
+
+@pytest.mark.slow
+def test_frames_the_model_doubts_are_reported_but_are_no_role_evidence(as_evidence) -> None:
+    """The therapist of `as` is reported in frames where his pose flag falls under 0.5 (his
+    skeleton still plausible as a new person); those frames are tracked but are no evidence of
+    size or geometry. A few such frames whose feet are placed 0.4 m off (as a doubtful
+    skeleton's may be) leave the decision as it was; taken as evidence, they tip it."""
+    state, score = as_evidence
+    therapist, child = score.main_track["therapist"], score.main_track["child"]
+    roles = _assigner(state)
+    flags = np.array([r[5] for r in roles.evidence[therapist].sizes])
+    assert ((flags >= 0.2) & (flags < 0.5)).sum() >= 2, np.round(np.sort(flags)[:6], 2)
+    assert len(roles._sure_sizes(roles.evidence[therapist])) == int((flags >= 0.5).sum())
+
+    doubted = copy.deepcopy(state)
+    rows = doubted["placed"][str(therapist)]
+    for row in rows[::8]:  # one sampled frame in eight: a pose flag of 0.3, the feet further
+        row[9] = 0.3
+        row[3] += 0.4
+        row[7] += 0.4
+    bar = roles.params.geometry_margin_m
+    left_out = _assigner(doubted)
+    assert _margin(left_out, child, therapist) >= bar  # measured 0.077 m
+    decided = left_out.decide()
+    assert (decided[child].role, decided[therapist].role) == ("child", "therapist")
+    taken = _margin(_assigner(doubted, evidence_min_pose_flag=0.0), child, therapist)
+    assert taken < bar, taken  # measured -0.017 m: the wrong way round
