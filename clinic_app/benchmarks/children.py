@@ -72,7 +72,8 @@ def process_clip(clip: LabelledClip, estimator: dict[str, Any] | None = None,
             wall = time.perf_counter() - t0
             assert run.id is not None
             repo = SkeletonRepository(db)
-            roles = {info.track_id: info.role for info in repo.tracks(run.id)}
+            infos = {info.track_id: info for info in repo.tracks(run.id)}
+            roles = {t: info.role for t, info in infos.items()}
             tracks = []
             for series in repo.load_run_series(run.id):  # the raw series, before filtering
                 ok = series.valid
@@ -81,11 +82,19 @@ def process_clip(clip: LabelledClip, estimator: dict[str, Any] | None = None,
                     frames=series.frames[ok],
                     boxes=track_boxes(series.keypoints_2d[ok], series.confidences[ok],
                                       series.boxes[ok]),
+                    role_reason=_reason(infos[series.track_id]),
                 ))
         finally:
             db.dispose()
     fps = run.fps_measured or (run.frames_done / wall if wall > 0 else 0.0)
     return tracks, float(fps), int(run.frames_done)
+
+
+def _reason(info: Any) -> str | None:
+    if info.role_reason is None:
+        return None
+    confidence = "" if info.role_confidence is None else f" {info.role_confidence:.2f}"
+    return f"{info.role_cue}{confidence}: {info.role_reason}"
 
 
 def measure(names: list[str] | None = None, misses: bool = False) -> list[dict[str, Any]]:
@@ -101,7 +110,7 @@ def measure(names: list[str] | None = None, misses: bool = False) -> list[dict[s
                 raise FileNotFoundError(clip.path())
             tracks, fps, frames = process_clip(clip)
             s = score_clip(clip, tracks, frames=frames)
-            row = _row(clip, s, fps)
+            row = _row(clip, s, fps, tracks)
             if landmarks is not None:
                 long_side = None if clip.is_therapy else POSE2SIM_LONG_SIDE
                 row["misses"] = {pid: b.as_dict() for pid, b in
@@ -113,7 +122,8 @@ def measure(names: list[str] | None = None, misses: bool = False) -> list[dict[s
     return rows
 
 
-def _row(clip: LabelledClip, s: ClipScore, fps: float) -> dict[str, Any]:
+def _row(clip: LabelledClip, s: ClipScore, fps: float,
+         tracks: list[TrackObservation] | None = None) -> dict[str, Any]:
     def found(role: str) -> tuple[int, int]:
         ids = [p.id for p in clip.with_role(role) if not p.partial]
         return sum(s.found[i] for i in ids), sum(s.visible[i] for i in ids)
@@ -129,7 +139,21 @@ def _row(clip: LabelledClip, s: ClipScore, fps: float) -> dict[str, Any]:
         "phantom_tracks": s.phantom_tracks, "duplicate_frames": s.duplicate_frames,
         "tracks": s.tracks, "roles": s.roles, "roles_right": s.roles_right,
         "role_errors": s.role_errors, "fps": fps,
+        "role_reasons": _role_reasons(clip, s, tracks or []),
     }
+
+
+def _role_reasons(clip: LabelledClip, s: ClipScore,
+                  tracks: list[TrackObservation]) -> dict[str, str]:
+    """Labelled person -> why their main track got its role (cue, confidence, the words
+    with the decision's margin, e.g. the geometry's two costs), for the scored people."""
+    reasons = {t.track_id: t.role_reason for t in tracks}
+    out = {}
+    for p in clip.people:
+        tid = s.main_track.get(p.id)
+        if tid is not None and reasons.get(tid):
+            out[p.id] = str(reasons[tid])
+    return out
 
 
 def _pct(a: int, b: int) -> str:
@@ -167,6 +191,12 @@ def print_table(rows: list[dict[str, Any]]) -> None:
     for r in rows:
         if r["role_errors"]:
             print(f"  {r['clip']}: roles: {'; '.join(r['role_errors'])}")
+    print("why each scored person got their role (cue, confidence: reason; geometry's "
+          "confidence is its cost margin over 0.20 m, the bar 0.05 m; stature's is 0.5 where "
+          "the child is 85 % of the next person's size, 1.0 from 70 %):")
+    for r in rows:
+        for pid, why in r.get("role_reasons", {}).items():
+            print(f"  {r['clip']:<13}{pid:<16}{why}")
     if any("misses" in r for r in rows):
         print_misses(rows)
 

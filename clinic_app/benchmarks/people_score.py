@@ -42,6 +42,8 @@ class TrackObservation:
     role: str
     frames: np.ndarray
     boxes: np.ndarray
+    #: why the run gave the role (the cue's words, with its margin), where known
+    role_reason: str | None = None
 
 
 def track_boxes(keypoints_2d: np.ndarray, confidences: np.ndarray, boxes: np.ndarray,
