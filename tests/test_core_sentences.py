@@ -173,3 +173,16 @@ def test_a_list_of_sentences_kept_as_text_is_read_back_part_by_part():
         "(substituído ou danificado desde então); escolha-o novamente se o novo ficheiro "
         "estiver correto")
     assert language.parse(str(parts[1].fields["detail"]))[0].startswith("its sha256")
+
+
+def test_a_field_that_ends_its_own_sentence_takes_the_templates_full_stop():
+    # "{reason}." with a reason that is a sentence: one full stop, in English and in Portuguese
+    reason = Sentence("{name} cannot be used ({what})", name="a.npy", what="missing") + "."
+    refused = InvalidInput("{location} cannot be used as {name}: {module}.",
+                           location="/x/a.npy", name="J.npy", module=reason)
+    assert str(refused) == "/x/a.npy cannot be used as J.npy: a.npy cannot be used (missing)."
+    assert language.translate("pt", refused.template, **refused.fields).endswith(
+        "(missing).")
+    # a field that does not end a sentence, or one that is quoted, keeps the template's stop
+    assert Sentence("Saved to {path}.", path="/tmp/r.pdf") == "Saved to /tmp/r.pdf."
+    assert Sentence("No patient {code!r}.", code="C1.") == "No patient 'C1.'."

@@ -10,8 +10,25 @@ their sentences this way.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import re
+from collections.abc import Iterable, Mapping
 from typing import Any
+
+#: a field followed by the template's full stop: "{reason}." (not "{name!r}.", which is quoted)
+_FIELD_THEN_STOP = re.compile(r"\{(\w+)(![sa])?(:[^{}]*)?\}\.")
+
+
+def single_stop(template: str, fields: Mapping[str, object]) -> str:
+    """`template` without the full stop that follows a field whose text already ends its
+    sentence ("{location} cannot be used as {name}: {reason}." with a reason that is a
+    sentence of its own), so the filled text does not read "..". Every language's template
+    goes through it before it is filled."""
+    def cut(match: re.Match[str]) -> str:
+        value = fields.get(match.group(1))
+        ends = isinstance(value, str) and value.rstrip().endswith((".", "!", "?"))
+        return match.group(0)[:-1] if ends else match.group(0)
+
+    return _FIELD_THEN_STOP.sub(cut, template) if fields else template
 
 
 class Sentence(str):
@@ -21,7 +38,8 @@ class Sentence(str):
     fields: dict[str, object]
 
     def __new__(cls, template: str, /, **fields: object) -> Sentence:
-        made = super().__new__(cls, template.format(**fields) if fields else template)
+        made = super().__new__(cls, single_stop(template, fields).format(**fields)
+                               if fields else template)
         made.template = template
         made.fields = dict(fields)
         return made

@@ -64,7 +64,7 @@ def translate(lang: str, text: str, /, *, stored: bool = False, **fields: object
     filled in. A text the catalogue does not hold is filled in English; where `stored`, a plain
     text is first read back into its template and fields (`parse`: a sentence kept in the
     database as text, such as a person's role reason)."""
-    from clinic_app.domain.sentence import template_of
+    from clinic_app.domain.sentence import single_stop, template_of
 
     template, own = template_of(text)
     fields = {**own, **fields}
@@ -75,8 +75,9 @@ def translate(lang: str, text: str, /, *, stored: bool = False, **fields: object
             template, fields = found
             words = catalogue(lang)[template]
     if words is None:
-        return template.format(**fields) if fields else template
-    return _Filler(lang, stored).format(words, **fields) if fields else words
+        return single_stop(template, fields).format(**fields) if fields else template
+    return _Filler(lang, stored).format(single_stop(words, fields), **fields) if fields \
+        else words
 
 
 _DECIMAL = re.compile(r"-?\d+\.\d+")

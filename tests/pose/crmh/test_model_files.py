@@ -73,8 +73,10 @@ def test_a_file_of_the_wrong_shape_is_refused_and_nothing_stored(crmh_models, tm
     bad = tmp_path / "regressor.npy"
     np.save(bad, np.zeros((9, 100)))
     before = st.AppSettings(model_dir=str(tmp_path))
-    with pytest.raises(InvalidInput, match="cannot be used as J_regressor_extra.npy"):
+    with pytest.raises(InvalidInput, match="cannot be used as J_regressor_extra.npy") as refused:
         choose_file(before, get_backend("crmh"), "J_regressor_extra.npy", bad)
+    # the file's reason is a sentence of its own: the refusal ends with one full stop
+    assert str(refused.value).endswith("provides."), str(refused.value)
     st.save_settings(before)
     assert main(["models", "set", "J_regressor_extra.npy", str(bad)]) != 0
     assert main(["models", "set", "crmh_smpl.npz", str(tmp_path / "absent.npz")]) != 0
