@@ -10,8 +10,8 @@ CPU milliseconds per frame (all threads), and the projected time of one hour of 
 recording. With --compare the same recording is processed a second time with the decoding
 before PyAV (OpenCV read + resize), with --compare-ahead with the estimator in its own thread
 ahead of the processing loop, with --compare-lanes with a frame's model runs shared out over a
-lane per thread (clinic_app.pose.blazepose.lanes), in the same run, so that they are measured on the same load;
-the process's CPU is split by thread as in `bench pose`.
+lane per thread (clinic_app.pose.blazepose.lanes), in the same run, so that they are measured
+on the same load; the process's CPU is split by thread as in `bench pose`.
 
 Building the file is not timed. The default (10 minutes, 36,000 frames) takes most of an hour
 on two busy cores; --minutes 1 gives the same per-frame figures sooner.

@@ -23,8 +23,9 @@ Cues, strongest first (each decision is a `RoleDecision`: role, cue, confidence 
    tried both ways round on the two main tracks whose skeletons are read often enough; each person is placed (with the run's own
    placer) and clinic_app.geometry.floor scores it: the spread of the camera-to-floor
    distances the feet give under one shared floor pitch, plus how far the placed statures are
-   from the records; each frame weighted by how sure the model was of both skeletons. The lower cost by a clear margin over enough shared frames wins, unless
-   the person it makes the child is no smaller at the common floor than the other.
+   from the records; each frame weighted by how sure the model was of both skeletons. The
+   lower cost by a clear margin over enough shared frames wins, unless the person it makes
+   the child is no smaller at the common floor than the other.
 7. **only-person**: a single participant and one role to give.
 
 A frame whose skeleton the model doubts (a pose flag under `evidence_min_pose_flag`: a person

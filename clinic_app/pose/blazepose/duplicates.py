@@ -72,8 +72,7 @@ def is_duplicate(younger: LandmarkResult, older: LandmarkResult, *, is_new: bool
                  same_person_distance: float, duplicate_fraction: float) -> bool:
     """Whether `younger` (a region started in this frame when is_new) is `older`'s person."""
     ki, kj = younger.keypoints_2d, older.keypoints_2d
-    radius = same_person_distance * max(float(np.ptp(ki, axis=0).max()),
-                                        float(np.ptp(kj, axis=0).max()))
+    radius = _radius(ki, kj, same_person_distance)
     same = np.linalg.norm(ki - kj, axis=-1)
     mirrored = np.linalg.norm(ki - kj[FLIP_INDEX], axis=-1)
     if (np.minimum(same, mirrored) < radius).mean() >= duplicate_fraction:
@@ -94,10 +93,14 @@ def on_joints_of(younger: LandmarkResult, older: LandmarkResult,
     """Share (0..1) of `younger`'s 33 joints within r of any joint of `older` (r as in
     `is_duplicate`: same_person_distance x the larger extent of the two skeletons)."""
     ki, kj = younger.keypoints_2d, older.keypoints_2d
-    radius = same_person_distance * max(float(np.ptp(ki, axis=0).max()),
-                                        float(np.ptp(kj, axis=0).max()))
     gaps = np.linalg.norm(ki[:, None, :] - kj[None, :, :], axis=-1).min(axis=1)
-    return float((gaps < radius).mean())
+    return float((gaps < _radius(ki, kj, same_person_distance)).mean())
+
+
+def _radius(ki: np.ndarray, kj: np.ndarray, same_person_distance: float) -> float:
+    """r of the module docstring: same_person_distance x the larger extent of two skeletons."""
+    return same_person_distance * max(float(np.ptp(ki, axis=0).max()),
+                                      float(np.ptp(kj, axis=0).max()))
 
 
 def unsure_on(younger: LandmarkResult, older: LandmarkResult, *, same_person_distance: float,
